@@ -15,11 +15,52 @@
 //! of every heuristic (`--reference` seconds). `tsptw` solves the Dumas
 //! TSPTW instances and prints the gap to the best known tour length.
 
+use std::cell::Cell;
 use std::time::{Duration, Instant};
 
 use evplan::bench::generate::{GenParams, generate};
+use evplan::eval::{PlanMeta, to_plan};
 use evplan::instance::Instance;
+use evplan::model::Trip;
 use evplan::solve::{self, Context, NoProgress, StopRule};
+
+thread_local! {
+    /// Plans checked by the verifier, and how many it rejected.
+    static VERIFIED: Cell<(u64, u64)> = const { Cell::new((0, 0)) };
+}
+
+/// Checks a solver's plan with the independent verifier (`evplan verify`);
+/// a feasible plan with any violation is counted as a failure and printed.
+/// Infeasible plans are counted by the callers as infeasible.
+fn check(trip: &Trip, inst: &Instance, sol: &solve::Solution, label: &str) {
+    if !sol.cost.feasible() {
+        return;
+    }
+    let meta = PlanMeta {
+        solver: sol.solver.clone(),
+        optimal: sol.optimal,
+        bound: sol.bound,
+        seed: 0,
+        iterations: sol.iterations,
+        wall_s: 0.0,
+    };
+    let plan = to_plan(inst, &sol.route, &meta);
+    let report = evplan::verify::verify(trip, &plan);
+    let failed = !report.is_ok();
+    if failed {
+        eprintln!("VERIFY FAILURE {label} ({}): {report}", sol.solver);
+    }
+    VERIFIED.with(|v| {
+        let (n, f) = v.get();
+        v.set((n + 1, f + u64::from(failed)));
+    });
+}
+
+/// Prints the verifier's tally.
+fn print_verified() {
+    let (n, f) = VERIFIED.with(Cell::get);
+    println!("verifier: {n} feasible plans checked, {f} rejected");
+}
 
 /// Command-line options of the bench.
 struct Opts {
@@ -73,9 +114,10 @@ fn opts() -> Opts {
     o
 }
 
-fn instance(n: usize, seed: u64) -> Instance {
+fn instance(n: usize, seed: u64) -> (Trip, Instance) {
     let trip = generate(&GenParams::new(n, 0, seed));
-    solve::prepare(&trip).expect("generated trips compile")
+    let inst = solve::prepare(&trip).expect("generated trips compile");
+    (trip, inst)
 }
 
 fn run(name: &str, inst: &Instance, stop: StopRule, seed: u64) -> (solve::Solution, f64) {
@@ -87,6 +129,10 @@ fn run(name: &str, inst: &Instance, stop: StopRule, seed: u64) -> (solve::Soluti
                 ..Default::default()
             },
         })
+    } else if name == "alns-nomip" {
+        let mut params = solve::alns::AlnsParams::default();
+        params.exact.mip_below = 0;
+        Box::new(solve::alns::Alns { params })
     } else if name == "paper" {
         Box::new(solve::hybrid::Hybrid {
             params: solve::hybrid::HybridParams {
@@ -114,13 +160,14 @@ fn speed(o: &Opts) {
         {
             let (mut iters, mut secs) = (0u64, 0.0);
             for seed in 0..o.trips {
-                let inst = instance(n, seed);
+                let (trip, inst) = instance(n, seed);
                 let stop = StopRule {
                     max_iterations: Some(100_000),
                     time_limit: Some(Duration::from_secs_f64(o.time)),
                     max_stale: None,
                 };
                 let (sol, s) = run(name, &inst, stop, seed);
+                check(&trip, &inst, &sol, &format!("{name} N={n} seed={seed}"));
                 iters += sol.iterations;
                 secs += s;
             }
@@ -139,13 +186,16 @@ fn quality(o: &Opts) {
         let mut feasible = vec![0u64; o.solvers.len()];
         let mut wall = vec![0.0; o.solvers.len()];
         for seed in 0..o.trips {
-            let inst = instance(n, 1000 + seed);
+            let (trip, inst) = instance(n, 1000 + seed);
             let budget = StopRule::time(Duration::from_secs_f64(o.time));
             let results: Vec<_> = o
                 .solvers
                 .iter()
                 .map(|s| run(s, &inst, budget, seed))
                 .collect();
+            for (name, (sol, _)) in o.solvers.iter().zip(&results) {
+                check(&trip, &inst, sol, &format!("{name} N={n} seed={}", 1000 + seed));
+            }
             let mut best = results
                 .iter()
                 .filter(|(s, _)| s.cost.feasible())
@@ -161,6 +211,7 @@ fn quality(o: &Opts) {
                     StopRule::time(Duration::from_secs_f64(o.reference)),
                     seed + 77,
                 );
+                check(&trip, &inst, &r, &format!("reference {name} N={n}"));
                 if r.cost.feasible() {
                     best = best.min(r.cost.objective);
                 }
@@ -282,7 +333,7 @@ fn tsptw(o: &Opts) {
     let dir = Path::new(&o.dir);
     let best = read_best_known(&dir.join("best_known.csv")).expect("best_known.csv");
     let files = instance_files(dir, "dumas").expect("dumas folder");
-    let solvers: Vec<&String> = o.solvers.iter().filter(|s| s.as_str() != "bfd").collect();
+    let solvers: Vec<&String> = o.solvers.iter().collect();
     println!(
         "| instance | best | {} |",
         solvers
@@ -293,6 +344,8 @@ fn tsptw(o: &Opts) {
     );
     let mut gaps = vec![Vec::new(); solvers.len()];
     let mut infeasible = vec![0usize; solvers.len()];
+    // Per size class (n20, n40, ...) and solver: feasible, infeasible, gaps.
+    let mut classes: Vec<(String, Vec<(usize, Vec<f64>)>)> = Vec::new();
     for f in files
         .iter()
         .filter(|f| f.to_string_lossy().contains(&o.filter))
@@ -306,8 +359,13 @@ fn tsptw(o: &Opts) {
             .iter()
             .find(|b| b.instance == t.name || b.instance == stem)
             .map_or(f64::NAN, |b| b.best_known);
-        let inst = solve::prepare(&t.to_trip()).expect("compiles");
+        let trip = t.to_trip();
+        let inst = solve::prepare(&trip).expect("compiles");
         let mut cells = Vec::new();
+        let class = stem.split('w').next().unwrap_or_default().to_string();
+        if classes.last().is_none_or(|(c, _)| *c != class) {
+            classes.push((class, vec![(0, Vec::new()); solvers.len()]));
+        }
         for (k, name) in solvers.iter().enumerate() {
             let (sol, _) = run(
                 name,
@@ -315,9 +373,13 @@ fn tsptw(o: &Opts) {
                 StopRule::time(Duration::from_secs_f64(o.time)),
                 1,
             );
+            check(&trip, &inst, &sol, &format!("{name} {stem}"));
             if sol.cost.feasible() {
                 let gap = (sol.cost.distance_km - bk) / bk;
                 gaps[k].push(gap);
+                if let Some((_, c)) = classes.last_mut() {
+                    c[k].1.push(gap);
+                }
                 cells.push(format!(
                     "{:.0} ({:+.2} %)",
                     sol.cost.distance_km,
@@ -325,10 +387,31 @@ fn tsptw(o: &Opts) {
                 ));
             } else {
                 infeasible[k] += 1;
+                if let Some((_, c)) = classes.last_mut() {
+                    c[k].0 += 1;
+                }
                 cells.push(format!("infeasible (late {} s)", sol.cost.late_s));
             }
         }
         println!("| {stem} | {bk} | {} |", cells.join(" | "));
+    }
+    // n20, n40, ..., n200 by size.
+    classes.sort_by_key(|(c, _)| c.trim_start_matches('n').parse::<usize>().unwrap_or(0));
+    println!();
+    println!("| class | solver | feasible | mean gap | max gap |");
+    println!("|---|---|---|---|---|");
+    for (class, per) in &classes {
+        for (k, name) in solvers.iter().enumerate() {
+            let (bad, g) = &per[k];
+            let mean = g.iter().sum::<f64>() / g.len().max(1) as f64;
+            println!(
+                "| {class} | {name} | {}/{} | {:.3} % | {:.3} % |",
+                g.len(),
+                g.len() + bad,
+                100.0 * mean,
+                100.0 * g.iter().copied().fold(0.0, f64::max)
+            );
+        }
     }
     for (k, name) in solvers.iter().enumerate() {
         let g = &gaps[k];
@@ -351,4 +434,5 @@ fn main() {
         "tsptw" => tsptw(&o),
         _ => speed(&o),
     }
+    print_verified();
 }

@@ -619,185 +619,114 @@ fn infeasible_trips_name_the_events_and_the_constraint() {
 }
 
 /// The benchmark of docs/benchmarks.md ("MIP"): generated trips of N events,
-/// ten seeds each, 15 s per solve. Wall-time bound, so ignored by default:
-/// `MIP_BENCH_SIZES=5,10 cargo test --release --test mip -- --ignored --nocapture`.
+/// ten seeds each, 15 s per trip, once warm-started from BFD (`--solver mip`)
+/// and once from 3 s of tabu search (12 s left for the MIP). Wall-time bound,
+/// so ignored by default:
+/// `cargo test --release --test mip benchmark -- --ignored --nocapture`
+/// (`MIP_BENCH_SIZES=5,10`, `MIP_BENCH_SEEDS=3` to run less).
 #[test]
 #[ignore]
 fn benchmark() {
-    let sizes: Vec<usize> = std::env::var("MIP_BENCH_SIZES")
-        .ok()
+    use std::time::{Duration, Instant};
+    let env = |k: &str| std::env::var(k).ok();
+    let sizes: Vec<usize> = env("MIP_BENCH_SIZES")
         .map(|s| s.split(',').filter_map(|v| v.trim().parse().ok()).collect())
         .unwrap_or_else(|| vec![5, 10, 15, 20, 25, 30, 40]);
-    let limit: f64 = std::env::var("MIP_BENCH_LIMIT")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(15.0);
-    let seeds: u64 = std::env::var("MIP_BENCH_SEEDS")
-        .ok()
+    let seeds: u64 = env("MIP_BENCH_SEEDS")
         .and_then(|v| v.parse().ok())
         .unwrap_or(10);
+    let (limit, tabu_s) = (15.0, 3.0);
     println!(
-        "| N | proven optimal | median s | max s | median gap at limit | max gap | binaries | rows |"
+        "| N | warm start | proven optimal | median s (proven) | max s (proven) | median gap at limit | max gap | binaries | rows |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for &n in &sizes {
-        let (mut times, mut gaps, mut proven, mut bins, mut rows) =
-            (vec![], vec![], 0, vec![], vec![]);
-        for seed in 0..seeds {
-            let trip = generate(&GenParams::new(n, 0, 9000 + 100 * n as u64 + seed));
-            let inst = prepare(&trip).expect("compiles");
-            let started = std::time::Instant::now();
-            let s = mip(
-                &inst,
-                StopRule::time(std::time::Duration::from_secs_f64(limit)),
-            );
-            let t = started.elapsed().as_secs_f64();
-            let num = |k: &str| {
-                stat(&s, k)
-                    .and_then(|v| v.parse::<f64>().ok())
-                    .unwrap_or(f64::NAN)
+        for with_tabu in [false, true] {
+            let (mut times, mut gaps, mut proven, mut bins, mut rows) =
+                (vec![], vec![], 0, vec![], vec![]);
+            for seed in 0..seeds {
+                let trip = generate(&GenParams::new(n, 0, 9000 + 100 * n as u64 + seed));
+                let inst = prepare(&trip).expect("compiles");
+                let started = Instant::now();
+                let mut warm = bfd::bfd_route(&inst);
+                if with_tabu {
+                    let mut ctx = Context::new(
+                        StopRule::time(Duration::from_secs_f64(tabu_s)),
+                        1,
+                        &NoProgress,
+                    );
+                    warm = evplan::solve::tabu::Tabu::default()
+                        .improve(&inst, &mut ctx, warm)
+                        .route;
+                }
+                let left = Duration::from_secs_f64(limit).saturating_sub(started.elapsed());
+                let mut ctx = Context::new(StopRule::time(left), 1, &NoProgress);
+                let s = Mip { warm: Some(warm) }.solve(&inst, &mut ctx);
+                let t = started.elapsed().as_secs_f64();
+                let num = |k: &str| {
+                    stat(&s, k)
+                        .and_then(|v| v.parse::<f64>().ok())
+                        .unwrap_or(f64::NAN)
+                };
+                bins.push(num("binaries"));
+                rows.push(num("constraints"));
+                eprintln!("N={n} seed={seed} tabu={with_tabu} t={t:.2} {:?}", s.stats);
+                if s.optimal {
+                    proven += 1;
+                    times.push(t);
+                } else {
+                    gaps.push(100.0 * num("gap"));
+                }
+            }
+            let med = |v: &mut Vec<f64>, unit: &str| {
+                v.sort_by(f64::total_cmp);
+                v.get(v.len() / 2)
+                    .map_or("–".to_string(), |x| format!("{x:.2}{unit}"))
             };
-            bins.push(num("binaries"));
-            rows.push(num("constraints"));
-            eprintln!("N={n} seed={seed} {:?} t={t:.2}", s.stats);
-            if s.optimal {
-                proven += 1;
-                times.push(t);
-            } else {
-                gaps.push(num("gap"));
-            }
-        }
-        let med = |v: &mut Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            if v.is_empty() {
-                "–".to_string()
-            } else {
-                format!("{:.2}", v[v.len() / 2])
-            }
-        };
-        let max = |v: &[f64]| {
-            v.iter()
-                .copied()
-                .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))
-        };
-        let fmt = |x: Option<f64>| x.map_or("–".to_string(), |x| format!("{x:.2}"));
-        let (tmax, gmax) = (fmt(max(&times)), fmt(max(&gaps)));
-        println!(
-            "| {n} | {proven}/{seeds} | {} | {tmax} | {} | {gmax} | {} | {} |",
-            med(&mut times),
-            med(&mut gaps),
-            med(&mut bins),
-            med(&mut rows)
-        );
-    }
-}
-
-#[test]
-#[ignore]
-fn probe() {
-    let n: usize = std::env::var("P_N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(10);
-    for seed in 0..5u64 {
-        let trip = generate(&GenParams::new(n, 0, 9000 + 100 * n as u64 + seed));
-        let inst = prepare(&trip).expect("compiles");
-        let root = mip(&inst, StopRule::iterations(1));
-        let t = std::time::Instant::now();
-        let full = mip(&inst, StopRule::time(std::time::Duration::from_secs(30)));
-        eprintln!(
-            "seed {seed}: root bound {:?} final {:?} obj {} nodes {:?} t {:.2} bfd {}",
-            root.bound,
-            full.bound,
-            full.cost.objective,
-            stat(&full, "nodes"),
-            t.elapsed().as_secs_f64(),
-            evaluate(&inst, &bfd::bfd_route(&inst)).objective
-        );
-    }
-}
-
-#[test]
-#[ignore]
-fn probe_lp() {
-    let n: usize = std::env::var("P_N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(10);
-    let seed: u64 = std::env::var("P_SEED")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(1);
-    let trip = generate(&GenParams::new(n, 0, 9000 + 100 * n as u64 + seed));
-    let inst = prepare(&trip).expect("compiles");
-    let full = mip(&inst, StopRule::time(std::time::Duration::from_secs(30)));
-    let c = full.cost;
-    let mut vis = Vec::new();
-    evplan::eval::simulate(&inst, &full.route, &mut vis);
-    for (s, v) in full.route.iter().zip(&vis) {
-        if s.charge {
-            eprintln!(
-                "charge at {} k={:.1} gain={:.1} arrive={} depart={} walk={}",
-                s.ev,
-                v.range_km,
-                v.gain_km,
-                v.arrive / 60,
-                v.depart / 60,
-                v.walk_s
+            let max = |v: &[f64], unit: &str| {
+                v.iter()
+                    .copied()
+                    .reduce(f64::max)
+                    .map_or("–".to_string(), |x| format!("{x:.2}{unit}"))
+            };
+            println!(
+                "| {n} | {} | {proven}/{seeds} | {} | {} | {} | {} | {} | {} |",
+                if with_tabu { "tabu 3 s" } else { "BFD" },
+                med(&mut times.clone(), ""),
+                max(&times, ""),
+                med(&mut gaps.clone(), " %"),
+                max(&gaps, " %"),
+                med(&mut bins, ""),
+                med(&mut rows, "")
             );
         }
     }
-    eprintln!(
-        "opt: D {:.3} T {:.1} K {:.2} S {} f {:.5} w {:?} kmax {} norm {:?}",
-        c.distance_km,
-        c.day_minutes(),
-        c.end_range_km,
-        c.charges,
-        c.objective,
-        inst.weights,
-        inst.kmax,
-        inst.norm
-    );
 }
 
 #[test]
-#[ignore]
-fn probe_one() {
-    let n: usize = std::env::var("P_N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(10);
-    let seed: u64 = std::env::var("P_SEED")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(1);
-    let trip = generate(&GenParams::new(n, 0, 9000 + 100 * n as u64 + seed));
+fn changing_the_thread_count_between_solves_works() {
+    // HiGHS fixes its scheduler per thread at the first solve (NOTES-crates.md §4);
+    // the MIP resets it around each solve, so any sequence of thread counts works.
+    let trip = generate(&GenParams::new(8, 2, 11));
     let inst = prepare(&trip).expect("compiles");
-    let cpu = || {
-        let s = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
-        let f: Vec<f64> = s
-            .rsplit(')')
-            .next()
-            .unwrap_or("")
-            .split_whitespace()
-            .map(|x| x.parse().unwrap_or(0.0))
-            .collect();
-        (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
-    };
-    let t = std::time::Instant::now();
-    let c0 = cpu();
-    let lim: f64 = std::env::var("P_LIM")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(15.0);
-    let full = mip(
-        &inst,
-        StopRule::time(std::time::Duration::from_secs_f64(lim)),
-    );
-    eprintln!(
-        "{:?} wall {:.2} cpu {:.2}",
-        full.stats,
-        t.elapsed().as_secs_f64(),
-        cpu() - c0
+    let ctx = Context::new(StopRule::default(), 1, &NoProgress);
+    let mut objectives = Vec::new();
+    for threads in [2, 1, 2] {
+        let opts = MipOptions {
+            threads,
+            ..MipOptions::default()
+        };
+        let out = solve_exact(&inst, Some(&bfd::bfd_route(&inst)), &opts, &ctx);
+        assert_eq!(
+            out.status,
+            MipStatus::Optimal,
+            "threads {threads}: {:?}",
+            out.diagnostics
+        );
+        objectives.push(out.cost.expect("a plan").objective);
+    }
+    assert!(
+        objectives.windows(2).all(|w| close(w[0], w[1], 1e-6)),
+        "{objectives:?}"
     );
 }

@@ -29,9 +29,11 @@
 mod cuts;
 mod diagnose;
 mod ffi;
+mod layout;
 mod model;
 mod prep;
 mod prune;
+mod rows;
 mod run;
 mod warm;
 
@@ -162,6 +164,8 @@ pub struct MipOutcome {
     pub diagnostics: Vec<String>,
     /// Seconds spent preprocessing and building.
     pub build_s: f64,
+    /// Seconds spent in the root cut loop.
+    pub cuts_s: f64,
     /// Seconds HiGHS ran.
     pub solve_s: f64,
 }
@@ -202,6 +206,7 @@ impl MipOutcome {
         };
         put("warm_start", warm);
         put("build_s", format!("{:.3}", self.build_s));
+        put("cuts_s", format!("{:.3}", self.cuts_s));
         put("solve_s", format!("{:.3}", self.solve_s));
         for d in &self.diagnostics {
             put("diagnostic", d.clone());

@@ -22,6 +22,12 @@ use super::prep::Prep;
 /// Rounds of separation at most.
 const MAX_ROUNDS: usize = 60;
 
+/// Rounds over which the bound must move ...
+const STALL_ROUNDS: usize = 3;
+
+/// ... by this share of the gap (or, without an upper bound, of the bound).
+const STALL_SHARE: f64 = 0.02;
+
 /// A cut must be violated by this much to be added.
 const MIN_VIOLATION: f64 = 0.02;
 
@@ -34,14 +40,17 @@ const BINDING: f64 = 1e-6;
 /// Capacities below this carry no flow.
 const EPS: f64 = 1e-9;
 
-/// Adds subtour cuts to `m` until none is violated, the rounds run out, the
-/// deadline (if any) passes or `watch` is cancelled; returns how many were
-/// kept (those binding at the last LP point).
+/// Adds subtour cuts to `m` until none is violated, the bound stalls (the
+/// last [`STALL_ROUNDS`] rounds closed less than [`STALL_SHARE`] of the gap
+/// to `upper`, the warm start's objective without the offset), the rounds
+/// run out, the deadline (if any) passes or `watch` is cancelled; returns
+/// how many were kept (those binding at the last LP point).
 pub(crate) fn add_subtour_cuts(
     m: &mut Model,
     p: &Prep,
     watch: &Watch,
     deadline: Option<Instant>,
+    upper: Option<f64>,
 ) -> usize {
     let mut relaxed = m.clone();
     for c in &mut relaxed.cols {
@@ -54,6 +63,7 @@ pub(crate) fn add_subtour_cuts(
     let mut seen: HashSet<(Vec<bool>, Option<usize>, bool)> = HashSet::new();
     let mut pool: Vec<Row> = Vec::new();
     let mut last: Option<Vec<f64>> = None;
+    let mut bounds: Vec<f64> = Vec::new();
     for _ in 0..MAX_ROUNDS {
         let left = deadline.map(|d| d.saturating_duration_since(Instant::now()));
         if left.is_some_and(|l| l.is_zero()) || watch.cancelled() {
@@ -69,6 +79,19 @@ pub(crate) fn add_subtour_cuts(
             break;
         }
         let x = solved.get_solution().columns().to_vec();
+        let bound = solved.objective_value();
+        if let Some(&before) = bounds
+            .len()
+            .checked_sub(STALL_ROUNDS)
+            .and_then(|k| bounds.get(k))
+        {
+            let scale = upper.map_or(bound.abs() * 1e-2, |u| u - bound).max(1e-9);
+            if bound - before < STALL_SHARE * scale {
+                last = Some(x);
+                break;
+            }
+        }
+        bounds.push(bound);
         let cuts = separate(m, p, &x, &mut seen);
         last = Some(x);
         lp = highs::Model::from(solved);

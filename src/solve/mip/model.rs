@@ -7,6 +7,7 @@
 //! named in the user's terms ([`Tag`]).
 
 use super::prep::Prep;
+use super::rows;
 use crate::instance::{Instance, Kind, Secs};
 
 /// Row sense.
@@ -63,6 +64,8 @@ pub(crate) enum Tag {
     Clock(usize),
     /// The arrival lies in the bounds of the node visited (event).
     Coupling(usize),
+    /// The walk of an event is the walk of the node it charges at (event).
+    Walk(usize),
     /// Not both ways between two events.
     TwoCycle(usize, usize),
     /// A set of events is entered (or left) at least once.
@@ -108,6 +111,8 @@ pub(crate) struct Cols {
     pub c: Vec<Option<usize>>,
     /// Per event: position in the route (only when zero-time cycles are possible).
     pub p: Vec<Option<usize>>,
+    /// Per event that may charge at several nodes: the walk one way, minutes.
+    pub t: Vec<Option<usize>>,
 }
 
 /// The built model.
@@ -122,28 +127,28 @@ pub(crate) struct Model {
 
 /// A linear expression over columns, with a constant.
 #[derive(Debug, Clone, Default)]
-struct Lin {
-    t: Vec<(usize, f64)>,
-    c: f64,
+pub(super) struct Lin {
+    pub(super) t: Vec<(usize, f64)>,
+    pub(super) c: f64,
 }
 
 impl Lin {
-    fn col(mut self, j: usize, a: f64) -> Lin {
+    pub(super) fn col(mut self, j: usize, a: f64) -> Lin {
         self.t.push((j, a));
         self
     }
-    fn opt(self, j: Option<usize>, a: f64) -> Lin {
+    pub(super) fn opt(self, j: Option<usize>, a: f64) -> Lin {
         match j {
             Some(j) => self.col(j, a),
             None => self,
         }
     }
-    fn plus(mut self, other: &Lin, a: f64) -> Lin {
+    pub(super) fn plus(mut self, other: &Lin, a: f64) -> Lin {
         self.t.extend(other.t.iter().map(|&(j, b)| (j, a * b)));
         self.c += a * other.c;
         self
     }
-    fn k(mut self, c: f64) -> Lin {
+    pub(super) fn k(mut self, c: f64) -> Lin {
         self.c += c;
         self
     }
@@ -155,7 +160,7 @@ pub(crate) fn min(s: Secs) -> f64 {
 }
 
 /// Below this a big-M is no constraint at all.
-const M_TOL: f64 = 1e-9;
+pub(super) const M_TOL: f64 = 1e-9;
 
 impl Model {
     fn add_col(&mut self, lo: f64, hi: f64, integer: bool, cost: f64) -> usize {
@@ -168,7 +173,7 @@ impl Model {
         self.cols.len() - 1
     }
 
-    fn row(&mut self, lin: Lin, sense: Sense, rhs: f64, tag: Tag) {
+    pub(super) fn row(&mut self, lin: Lin, sense: Sense, rhs: f64, tag: Tag) {
         let mut terms: Vec<(usize, f64)> = Vec::with_capacity(lin.t.len());
         for (j, a) in lin.t {
             match terms.iter_mut().find(|(k, _)| *k == j) {
@@ -284,24 +289,52 @@ pub(crate) fn build(inst: &Instance, p: &Prep) -> Model {
     idx.p = (0..n)
         .map(|_| p.positions.then(|| m.add_col(1.0, n as f64, false, 0.0)))
         .collect();
+    let walkers = |i: usize| {
+        p.ev_nodes[i]
+            .iter()
+            .filter(|&&v| idx.r[v].is_some())
+            .count()
+    };
+    idx.t = (0..n)
+        .map(|i| (walkers(i) > 1).then(|| m.add_col(0.0, min(p.walk_max[i]), false, 0.0)))
+        .collect();
     m.idx = idx;
+    for i in 0..n {
+        if let Some(t) = m.idx.t[i] {
+            let sum = walk_sum(&m, p, i);
+            m.row(
+                Lin::default().col(t, 1.0).plus(&sum, -1.0),
+                Sense::Eq,
+                0.0,
+                Tag::Walk(i),
+            );
+        }
+    }
     flow_rows(&mut m, p);
-    time_rows(&mut m, inst, p, &may_charge);
-    range_rows(&mut m, inst, p, charging);
-    order_rows(&mut m, inst, p);
-    aggregate_rows(&mut m, inst, p);
+    rows::time_rows(&mut m, inst, p, &may_charge);
+    rows::range_rows(&mut m, inst, p, charging);
+    rows::order_rows(&mut m, inst, p);
+    rows::aggregate_rows(&mut m, inst, p);
     m
 }
 
 /// Walking time of event i, minutes: Σ walk·r over its nodes.
-fn walk(m: &Model, p: &Prep, i: usize) -> Lin {
+pub(super) fn walk(m: &Model, p: &Prep, i: usize) -> Lin {
+    match m.idx.t[i] {
+        Some(t) => Lin::default().col(t, 1.0),
+        None => walk_sum(m, p, i),
+    }
+}
+
+/// Σ walk·r over the nodes of event i, minutes.
+fn walk_sum(m: &Model, p: &Prep, i: usize) -> Lin {
     p.ev_nodes[i].iter().fold(Lin::default(), |l, &v| {
         l.opt(m.idx.r[v], min(p.nodes[v].walk))
     })
 }
 
 /// The car leaves event i (minutes).
-fn depart(m: &Model, inst: &Instance, p: &Prep, i: usize) -> Lin {
+pub(super) fn depart(m: &Model, inst: &Instance, p: &Prep, i: usize) -> Lin {
     let win = &inst.windows[i];
     match win.kind {
         Kind::Fixed => walk(m, p, i).k(min(win.open + win.dur)),
@@ -345,279 +378,6 @@ fn flow_rows(m: &mut Model, p: &Prep) {
                     );
                 }
             }
-        }
-    }
-}
-
-fn time_rows(m: &mut Model, inst: &Instance, p: &Prep, may_charge: &[bool]) {
-    let n = p.n;
-    for (a, arc) in p.arcs.iter().enumerate() {
-        let j = p.nodes[arc.to].ev.unwrap_or(n);
-        let (g, gmax) = match p.nodes[arc.from].ev {
-            Some(i) => (depart(m, inst, p, i), p.gmax[i]),
-            None => (Lin::default(), 0),
-        };
-        let big = min(gmax + arc.secs - p.alpha[j]);
-        let lhs = Lin::default().col(m.idx.a[j], 1.0).plus(&g, -1.0);
-        if arc.forced {
-            m.row(lhs, Sense::Ge, min(arc.secs), Tag::Drive(a));
-        } else if big > M_TOL {
-            m.row(
-                lhs.col(m.idx.x[a], -big),
-                Sense::Ge,
-                min(arc.secs) - big,
-                Tag::Drive(a),
-            );
-        }
-    }
-    for i in 0..n {
-        let win = inst.windows[i];
-        let a = Lin::default().col(m.idx.a[i], 1.0);
-        let t = walk(m, p, i);
-        match win.kind {
-            Kind::Fixed if may_charge[i] => {
-                m.row(a.plus(&t, 1.0), Sense::Le, min(win.open), Tag::Window(i))
-            }
-            Kind::Separator if may_charge[i] => {
-                m.row(
-                    a.clone().plus(&t, 1.0),
-                    Sense::Le,
-                    min(win.close),
-                    Tag::Window(i),
-                );
-                m.row(
-                    a.plus(&t, 2.0),
-                    Sense::Le,
-                    min(win.depart - win.dur),
-                    Tag::Night(i),
-                );
-            }
-            Kind::Flexible => {
-                let Some(b) = m.idx.b[i] else { continue };
-                let slack = Lin::default().col(b, 1.0).plus(&a, -1.0).plus(&t, -1.0);
-                m.row(slack.clone(), Sense::Ge, 0.0, Tag::Begin(i));
-                if !may_charge[i] {
-                    continue;
-                }
-                if win.open <= p.alpha[i] {
-                    m.row(slack, Sense::Le, 0.0, Tag::BeginExact(i));
-                } else if let Some(y) = m.idx.y[i] {
-                    let m1 = min(win.open - p.alpha[i]);
-                    let m2 = min(p.bmax[i] - win.open).max(0.0);
-                    m.row(slack.col(y, m1), Sense::Le, m1, Tag::BeginExact(i));
-                    m.row(
-                        Lin::default().col(b, 1.0).col(y, -m2),
-                        Sense::Le,
-                        min(win.open),
-                        Tag::Wait(i),
-                    );
-                } else {
-                    m.row(
-                        Lin::default().col(b, 1.0),
-                        Sense::Le,
-                        min(win.open),
-                        Tag::Wait(i),
-                    );
-                }
-            }
-            _ => {}
-        }
-    }
-}
-
-fn range_rows(m: &mut Model, inst: &Instance, p: &Prep, charging: bool) {
-    let n = p.n;
-    let f = inst.factor;
-    let Some(k_end) = m.idx.k[n] else { return };
-    let used = p
-        .arcs
-        .iter()
-        .enumerate()
-        .fold(Lin::default(), |l, (a, arc)| l.col(m.idx.x[a], f * arc.km));
-    if !charging {
-        m.row(used.col(k_end, 1.0), Sense::Eq, inst.k0, Tag::Energy);
-        return;
-    }
-    let gained = (0..n).fold(Lin::default(), |l, i| l.opt(m.idx.c[i], -1.0));
-    m.row(
-        used.plus(&gained, 1.0).col(k_end, 1.0),
-        Sense::Le,
-        inst.k0,
-        Tag::Energy,
-    );
-    for (a, arc) in p.arcs.iter().enumerate() {
-        let j = p.nodes[arc.to].ev.unwrap_or(n);
-        let Some(kj) = m.idx.k[j] else { continue };
-        let (kdep, lo) = match p.nodes[arc.from].ev {
-            Some(i) => (
-                Lin::default().opt(m.idx.k[i], 1.0).opt(m.idx.c[i], 1.0),
-                p.klo[i],
-            ),
-            None => (Lin::default().k(inst.k0), inst.k0),
-        };
-        let used = arc.km * f;
-        let big = p.khi[j] - lo + used;
-        let lhs = Lin::default().col(kj, 1.0).plus(&kdep, -1.0);
-        if arc.forced {
-            m.row(lhs, Sense::Le, -used, Tag::Range(a));
-        } else if big > M_TOL {
-            m.row(
-                lhs.col(m.idx.x[a], big),
-                Sense::Le,
-                big - used,
-                Tag::Range(a),
-            );
-        }
-    }
-    for i in 0..n {
-        let Some(c) = m.idx.c[i] else { continue };
-        let cmax = inst.kmax - p.klo[i];
-        // Per node, the most it can gain: power × the longest it can be plugged in there.
-        let cap = |v: usize| (p.nodes[v].rate * plugged_max(inst, p, v) as f64).min(cmax);
-        let on = p.ev_nodes[i]
-            .iter()
-            .fold(Lin::default(), |l, &v| l.opt(m.idx.r[v], -cap(v)));
-        m.row(on.col(c, 1.0), Sense::Le, 0.0, Tag::GainOn(i));
-        if let Some(k) = m.idx.k[i] {
-            m.row(
-                Lin::default().col(c, 1.0).col(k, 1.0),
-                Sense::Le,
-                inst.kmax,
-                Tag::GainCap(i),
-            );
-        }
-        let plugged = depart(m, inst, p, i).col(m.idx.a[i], -1.0);
-        let single = p.ev_nodes[i].len() == 1;
-        for &v in &p.ev_nodes[i] {
-            let Some(r) = m.idx.r[v] else { continue };
-            let per_min = p.nodes[v].rate * 60.0;
-            let lhs = Lin::default().col(c, 1.0).plus(&plugged, -per_min);
-            if single {
-                m.row(lhs, Sense::Le, 0.0, Tag::GainRate(v));
-            } else {
-                m.row(lhs.col(r, cmax), Sense::Le, cmax, Tag::GainRate(v));
-            }
-        }
-    }
-}
-
-/// The longest the car can be plugged in at node v (arrival to departure),
-/// seconds, when v is the node visited.
-fn plugged_max(inst: &Instance, p: &Prep, v: usize) -> Secs {
-    let Some(i) = p.nodes[v].ev else { return 0 };
-    let (w, walk, arrive) = (&inst.windows[i], p.nodes[v].walk, p.node_alpha[v]);
-    match w.kind {
-        Kind::Fixed => w.open + w.dur + walk - arrive,
-        Kind::Flexible => walk.max(w.open - arrive) + w.dur + walk,
-        Kind::Separator => w.depart - arrive,
-    }
-    .max(0)
-}
-
-/// Valid inequalities that tighten the LP: each segment's closing arrival
-/// comes after its opening departure plus the segment's drives, stays and
-/// walks (the arrival chain summed along the segment: a bin of limited
-/// time); the arrival lies in the bounds of the node visited; no drive back
-/// and forth between two events.
-fn aggregate_rows(m: &mut Model, inst: &Instance, p: &Prep) {
-    let nn = p.nodes.len();
-    let flexible = |v: usize| {
-        p.nodes[v]
-            .ev
-            .is_some_and(|i| inst.windows[i].kind == Kind::Flexible)
-    };
-    let mut into = vec![Lin::default(); nn];
-    let mut segs: Vec<Lin> = p
-        .closer
-        .iter()
-        .zip(&p.opener)
-        .map(|(&c, o)| {
-            let g = o.map_or(Lin::default(), |i| depart(m, inst, p, i));
-            Lin::default().col(m.idx.a[c], 1.0).plus(&g, -1.0)
-        })
-        .collect();
-    for (a, arc) in p.arcs.iter().enumerate() {
-        let s = p.nodes[arc.to].seg;
-        let stay = p.nodes[arc.to]
-            .ev
-            .filter(|_| flexible(arc.to))
-            .map_or(0.0, |i| min(inst.windows[i].dur));
-        segs[s] = std::mem::take(&mut segs[s]).col(m.idx.x[a], -min(arc.secs) - stay);
-        into[arc.to] = std::mem::take(&mut into[arc.to]).col(m.idx.x[a], 1.0);
-    }
-    for (v, u) in p.nodes.iter().enumerate() {
-        if let (Some(r), true) = (m.idx.r[v], flexible(v)) {
-            segs[u.seg] = std::mem::take(&mut segs[u.seg]).col(r, -2.0 * min(u.walk));
-        }
-    }
-    for (s, lin) in segs.into_iter().enumerate() {
-        m.row(lin, Sense::Ge, 0.0, Tag::Clock(s));
-    }
-    for (i, nodes) in p.ev_nodes.iter().enumerate() {
-        if nodes.len() < 2 {
-            continue;
-        }
-        let a = Lin::default().col(m.idx.a[i], 1.0);
-        let lo = nodes
-            .iter()
-            .fold(a.clone(), |l, &v| l.plus(&into[v], -min(p.node_alpha[v])));
-        let hi = nodes
-            .iter()
-            .fold(a, |l, &v| l.plus(&into[v], -min(p.node_beta[v])));
-        m.row(lo, Sense::Ge, 0.0, Tag::Coupling(i));
-        m.row(hi, Sense::Le, 0.0, Tag::Coupling(i));
-    }
-    let mut between: std::collections::BTreeMap<(usize, usize), (Lin, bool, bool)> =
-        Default::default();
-    for (a, arc) in p.arcs.iter().enumerate() {
-        if let (Some(i), Some(j)) = (p.nodes[arc.from].ev, p.nodes[arc.to].ev) {
-            let e = between.entry((i.min(j), i.max(j))).or_default();
-            e.0 = std::mem::take(&mut e.0).col(m.idx.x[a], 1.0);
-            if i < j { e.1 = true } else { e.2 = true }
-        }
-    }
-    for ((i, j), (lin, fwd, bwd)) in between {
-        if fwd && bwd {
-            m.row(lin, Sense::Le, 1.0, Tag::TwoCycle(i, j));
-        }
-    }
-}
-
-fn order_rows(m: &mut Model, inst: &Instance, p: &Prep) {
-    let n = p.n;
-    for i in 0..n {
-        for j in 0..n {
-            let direct = p.prec[i][j] && !(0..n).any(|k| p.prec[i][k] && p.prec[k][j]);
-            if !direct {
-                continue;
-            }
-            let lhs = Lin::default()
-                .col(m.idx.a[j], 1.0)
-                .plus(&depart(m, inst, p, i), -1.0);
-            m.row(lhs, Sense::Ge, min(p.spe[i][j]), Tag::Order(i, j));
-            if let (Some(pi), Some(pj)) = (m.idx.p[i], m.idx.p[j]) {
-                m.row(
-                    Lin::default().col(pj, 1.0).col(pi, -1.0),
-                    Sense::Ge,
-                    1.0,
-                    Tag::Order(i, j),
-                );
-            }
-        }
-    }
-    if !p.positions {
-        return;
-    }
-    let big = n as f64;
-    for (a, arc) in p.arcs.iter().enumerate() {
-        if let (Some(i), Some(j)) = (p.nodes[arc.from].ev, p.nodes[arc.to].ev)
-            && let (Some(pi), Some(pj)) = (m.idx.p[i], m.idx.p[j])
-        {
-            let lhs = Lin::default()
-                .col(pj, 1.0)
-                .col(pi, -1.0)
-                .col(m.idx.x[a], -big);
-            m.row(lhs, Sense::Ge, 1.0 - big, Tag::Position(a));
         }
     }
 }

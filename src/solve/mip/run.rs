@@ -47,6 +47,7 @@ pub(crate) fn run(
         warm_start: WarmStart::None,
         diagnostics: Vec::new(),
         build_s: 0.0,
+        cuts_s: 0.0,
         solve_s: 0.0,
     };
     let p = match prep::prepare(inst, restrict) {
@@ -101,15 +102,18 @@ pub(crate) fn run(
     // Without a time limit the cut rounds alone bound the loop (deterministic runs).
     let cut_deadline = left.map(|l| Instant::now() + l / 4);
     let mut m = m;
-    let added = cuts::add_subtour_cuts(&mut m, &p, &watch, cut_deadline);
+    let cuts_started = Instant::now();
+    let upper = start_point.as_ref().map(|x| m.objective(x) - m.offset);
+    let added = cuts::add_subtour_cuts(&mut m, &p, &watch, cut_deadline, upper);
+    out.cuts_s = cuts_started.elapsed().as_secs_f64();
     if let Some(z) = &mut out.size {
         z.constraints = m.rows.len();
         z.cuts = added;
     }
-    if std::env::var("EVPLAN_MIP_DEBUG").is_ok() {
-        debug_lp(inst, &p, &m, start_point.as_deref());
-    }
     let left = opts.time_limit.map(|l| l.saturating_sub(started.elapsed()));
+    if cancel.load(Ordering::Relaxed) || left.is_some_and(|l| l.is_zero()) {
+        return out;
+    }
     let mut hm = match to_highs(&m) {
         Ok(hm) => hm,
         Err(e) => {
@@ -119,25 +123,6 @@ pub(crate) fn run(
         }
     };
     set_options(&mut hm, opts, left);
-    if let Ok(extra) = std::env::var("EVPLAN_MIP_OPT") {
-        for kv in extra.split(',') {
-            if let Some((k, v)) = kv.split_once('=') {
-                if let Ok(i) = v.parse::<i32>() {
-                    let _ = hm.try_set_option(k, i);
-                } else if let Ok(f) = v.parse::<f64>() {
-                    let _ = hm.try_set_option(k, f);
-                } else if let Ok(b) = v.parse::<bool>() {
-                    let _ = hm.try_set_option(k, b);
-                } else {
-                    let _ = hm.try_set_option(k, v);
-                }
-            }
-        }
-    }
-    if std::env::var("EVPLAN_MIP_LOG").is_ok() {
-        hm.set_option("output_flag", true);
-        hm.set_option("log_to_console", true);
-    }
     if let Some(x) = &start_point {
         if hm.try_set_solution(Some(x), None, None, None).is_err() {
             out.warm_start = WarmStart::Rejected("HiGHS refused it".into());
@@ -342,123 +327,4 @@ fn set_options(hm: &mut highs::Model, opts: &MipOptions, left: Option<Duration>)
     hm.set_option("random_seed", (opts.seed % (i32::MAX as u64)) as i32);
     hm.set_option("mip_rel_gap", opts.rel_gap.max(0.0));
     hm.set_option("mip_abs_gap", ABS_GAP);
-}
-
-/// TEMPORARY: the LP relaxation's components.
-fn debug_lp(inst: &Instance, p: &Prep, m: &Model, warm: Option<&[f64]>) {
-    let mut lp = m.clone();
-    for c in &mut lp.cols {
-        c.integer = false;
-    }
-    let Ok(mut hm) = to_highs(&lp) else { return };
-    hm.set_option("threads", 1);
-    let Ok(s) = ffi::solve(
-        hm,
-        &ffi::Watch::new(&crate::solve::NoProgress, &AtomicBool::new(false), 0.0, 0.0),
-    ) else {
-        return;
-    };
-    let x = s.get_solution().columns().to_vec();
-    let parts = |x: &[f64]| {
-        let w = &inst.weights;
-        let d: f64 = p
-            .arcs
-            .iter()
-            .enumerate()
-            .map(|(a, arc)| arc.km * x[m.idx.x[a]])
-            .sum();
-        let mut t = x[m.idx.a[p.n]];
-        for i in 0..p.n {
-            if inst.windows[i].kind == crate::instance::Kind::Separator {
-                t += x[m.idx.a[i]] - model::min(inst.windows[i].depart);
-            }
-        }
-        let k = m.idx.k[p.n].map_or(0.0, |c| x[c]);
-        let r: f64 = m.idx.r.iter().flatten().map(|&c| x[c]).sum();
-        format!(
-            "D {:.3} ({:.4}) T {:.1} ({:.4}) K {:.2} ({:.4}) S {:.2} ({:.4}) f {:.5}",
-            d,
-            w.distance * d / inst.norm.distance_km,
-            t,
-            w.time * t / inst.norm.day_minutes,
-            k,
-            w.charge * (inst.kmax - k) / (inst.kmax - inst.kmin),
-            r,
-            w.epsilon * r,
-            m.objective(x)
-        )
-    };
-    eprintln!("LP  : {}", parts(&x));
-    let nm = |u: usize| {
-        p.nodes[u].ev.map_or(
-            if u == 0 {
-                "S".to_string()
-            } else {
-                "E".to_string()
-            },
-            |i| {
-                format!(
-                    "{}{}/{}",
-                    i,
-                    match inst.windows[i].kind {
-                        crate::instance::Kind::Fixed => "F",
-                        crate::instance::Kind::Flexible => "",
-                        _ => "N",
-                    },
-                    p.nodes[u].seg
-                )
-            },
-        )
-    };
-    for (a, arc) in p.arcs.iter().enumerate() {
-        if x[m.idx.x[a]] > 1e-6 {
-            eprint!(
-                "{}->{}:{:.2}({:.1}km) ",
-                nm(arc.from),
-                nm(arc.to),
-                x[m.idx.x[a]],
-                arc.km
-            );
-        }
-    }
-    eprintln!();
-    if let Some(wx) = warm {
-        for (a, arc) in p.arcs.iter().enumerate() {
-            if wx[m.idx.x[a]] > 0.5 {
-                eprint!("{}->{}({:.1}km) ", nm(arc.from), nm(arc.to), arc.km);
-            }
-        }
-        eprintln!();
-    }
-    for (v, r) in m.idx.r.iter().enumerate() {
-        if let Some(r) = r {
-            if x[*r] > 1e-6 {
-                let i = p.nodes[v].ev.unwrap_or(0);
-                eprint!(
-                    "r[{}]={:.2} c={:.1} k={:.1} a={:.1} b={:?} rate/min={:.2} walk={} | ",
-                    nm(v),
-                    x[*r],
-                    m.idx.c[i].map_or(0.0, |c| x[c]),
-                    m.idx.k[i].map_or(0.0, |c| x[c]),
-                    x[m.idx.a[i]],
-                    m.idx.b[i].map(|b| x[b]),
-                    p.nodes[v].rate * 60.0,
-                    p.nodes[v].walk
-                );
-            }
-        }
-    }
-    eprintln!();
-    for i in 0..p.n {
-        eprint!(
-            "{}:[{},{}] ",
-            nm(p.ev_nodes[i][0]),
-            p.alpha[i] / 60,
-            p.beta[i] / 60
-        );
-    }
-    eprintln!("segs {}", p.closer.len());
-    if let Some(wx) = warm {
-        eprintln!("warm: {}", parts(wx));
-    }
 }

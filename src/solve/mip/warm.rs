@@ -69,6 +69,9 @@ pub(crate) fn point(
         if let Some(c) = m.idx.c[i] {
             x[c] = v.gain_km;
         }
+        if let Some(t) = m.idx.t[i] {
+            x[t] = if charging { min(p.nodes[u].walk) } else { 0.0 };
+        }
         if let Some(pc) = m.idx.p[i] {
             x[pc] = (pos + 1) as f64;
         }
