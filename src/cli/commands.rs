@@ -13,7 +13,7 @@ use crate::model::Trip;
 use crate::solve::{self, Context, NoProgress, Progress, StopRule};
 
 /// Loads a trip, printing its warnings; on error prints every problem.
-fn load(path: &Path) -> Result<Trip, i32> {
+pub(super) fn load(path: &Path) -> Result<Trip, i32> {
     match io::load(path) {
         Ok(loaded) => {
             for w in &loaded.warnings {

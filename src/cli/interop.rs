@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use chrono::{NaiveDate, NaiveDateTime, NaiveTime};
 use chrono_tz::Tz;
 
+use super::commands::load;
 use super::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::interop::{self, ImportOptions, Imported, tz};
 use crate::io::{self, plan::PlanJson};
@@ -102,22 +103,6 @@ fn options(args: &ImportIcs) -> Result<ImportOptions, String> {
     })
 }
 
-/// Loads a trip, printing its warnings; on error prints every problem.
-fn load_trip(path: &Path) -> Result<Trip, i32> {
-    match io::load(path) {
-        Ok(loaded) => {
-            for w in &loaded.warnings {
-                eprintln!("warning: {w}");
-            }
-            Ok(loaded.trip)
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            Err(EXIT_BAD_INPUT)
-        }
-    }
-}
-
 /// `evplan import-ics CALENDAR.ics [--trip BASE.toml] -o TRIP.toml`.
 pub fn import_ics(args: &ImportIcs) -> i32 {
     let opts = match options(args) {
@@ -127,7 +112,7 @@ pub fn import_ics(args: &ImportIcs) -> i32 {
             return EXIT_BAD_INPUT;
         }
     };
-    let base = match args.trip.as_deref().map(load_trip).transpose() {
+    let base = match args.trip.as_deref().map(load).transpose() {
         Ok(b) => b,
         Err(code) => return code,
     };
@@ -272,7 +257,7 @@ fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
 
 /// The trip and the plan of an export, checked against each other.
 fn trip_and_plan(trip_path: &Path, plan_path: &Path) -> Result<(Trip, PlanJson), i32> {
-    let trip = load_trip(trip_path)?;
+    let trip = load(trip_path)?;
     let text = fs::read_to_string(plan_path).map_err(|e| {
         eprintln!("error: cannot read {}: {e}", plan_path.display());
         EXIT_BAD_INPUT

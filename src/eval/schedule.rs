@@ -65,15 +65,8 @@ fn run<F: FnMut(usize, Visit)>(inst: &Instance, route: &[Stop], record: &mut F) 
         let leg_km = m.km(prev, loc);
         let leg_s = m.secs(prev, loc);
         let a = t + leg_s;
+        let (range_km, short) = drive(&mut c, &mut k, leg_km * factor, kmin);
         c.distance_km += leg_km;
-        k -= leg_km * factor;
-        let range_km = k;
-        let mut short = 0.0;
-        if k < kmin - KM_EPS {
-            short = kmin - k;
-            c.short_km += short;
-            k = kmin;
-        }
         let rate = inst.rate[loc];
         let charging = s.charge && rate > 0.0;
         if s.charge && !charging {
@@ -143,15 +136,8 @@ fn run<F: FnMut(usize, Visit)>(inst: &Instance, route: &[Stop], record: &mut F) 
     let leg_km = m.km(prev, inst.end_loc);
     let leg_s = m.secs(prev, inst.end_loc);
     let a = t + leg_s;
+    let (range_km, short) = drive(&mut c, &mut k, leg_km * factor, kmin);
     c.distance_km += leg_km;
-    k -= leg_km * factor;
-    let range_km = k;
-    let mut short = 0.0;
-    if k < kmin - KM_EPS {
-        short = kmin - k;
-        c.short_km += short;
-        k = kmin;
-    }
     let late = (a - inst.end_latest).max(0);
     c.late_s += late;
     c.day_s += a.min(inst.end_latest) - reference;
@@ -175,4 +161,21 @@ fn run<F: FnMut(usize, Visit)>(inst: &Instance, route: &[Stop], record: &mut F) 
     );
     c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
     c
+}
+
+/// Uses `used_km` of range on a leg: returns the range on arrival and the
+/// shortfall below the reserve `kmin`, which is counted in `c` and clamped
+/// away (the car is treated as arriving at the reserve).
+#[inline(always)]
+fn drive(c: &mut Cost, k: &mut f64, used_km: f64, kmin: f64) -> (f64, f64) {
+    *k -= used_km;
+    let range_km = *k;
+    if *k < kmin - KM_EPS {
+        let short = kmin - *k;
+        c.short_km += short;
+        *k = kmin;
+        (range_km, short)
+    } else {
+        (range_km, 0.0)
+    }
 }
