@@ -9,18 +9,23 @@
 //! - [`forms`]: the event, vehicle, trip, places and stations forms.
 //! - [`replay`]: the same app driven headless by a script (tests use it).
 //! - [`dirs`]: config and data folders, recent files, sample trips.
+//! - [`recovery`]: the recovery files of unsaved edits.
 //!
 //! [`run`] owns the real terminal: raw mode, the alternate screen and mouse
-//! capture are undone on every way out — normal quit, an error, and a panic
-//! (the panic hook restores first, then chains the previous hook). A panic
-//! on the solver thread is caught there and shown; the hook leaves the
-//! terminal alone for it.
+//! capture are undone on every way out — normal quit, an error, a panic
+//! (the panic hook restores first, then chains the previous hook), and
+//! SIGTERM, SIGHUP, SIGINT or SIGQUIT (the loop sees the signal within a
+//! tick, writes unsaved edits to the recovery file, restores the terminal
+//! and exits with 128 + the signal's number; a second signal exits at once).
+//! A panic on the solver thread is caught there and shown; the hook leaves
+//! the terminal alone for it.
 
 pub mod action;
 pub mod app;
 pub mod dirs;
 pub mod forms;
 pub mod keymap;
+pub mod recovery;
 pub mod replay;
 pub mod sliders;
 pub mod view;
@@ -31,6 +36,8 @@ mod testutil;
 
 use std::io::{Stdout, stdout};
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
 use anyhow::Context as _;
@@ -55,10 +62,22 @@ const TICK_BUSY: Duration = Duration::from_millis(50);
 /// ... and while it does not.
 const TICK_IDLE: Duration = Duration::from_millis(250);
 
+/// The signals that end the planner cleanly.
+const SIGNALS: [i32; 4] = [
+    signal_hook::consts::SIGTERM,
+    signal_hook::consts::SIGHUP,
+    signal_hook::consts::SIGINT,
+    signal_hook::consts::SIGQUIT,
+];
+
 /// Opens the planner on `trip` (a file that does not exist yet becomes a new
 /// trip saved there); with no trip, the last trip opened, or a new one.
 /// `config_dir` overrides the config and data folders (else
 /// `$EVPLAN_CONFIG_DIR`, else the platform's).
+///
+/// On SIGTERM, SIGHUP, SIGINT or SIGQUIT it restores the terminal, says on
+/// standard error where unsaved edits were kept, and exits the process with
+/// 128 + the signal's number.
 pub fn run(trip: Option<PathBuf>, config_dir: Option<PathBuf>) -> anyhow::Result<()> {
     let dirs = Dirs::resolve(config_dir);
     let (keymap, problems) = load_keymap(dirs.as_ref());
@@ -68,10 +87,78 @@ pub fn run(trip: Option<PathBuf>, config_dir: Option<PathBuf>) -> anyhow::Result
         iterations: None,
         today: chrono::Local::now().date_naive(),
         base_dir: None,
+        tz: local_zone(),
     };
+    let signal = Signals::register().context("cannot install the signal handlers")?;
     let mut app = App::new(opts, keymap, dirs);
     start(&mut app, trip, problems);
-    with_terminal(|terminal| event_loop(terminal, &mut app))
+    let result = with_terminal(|terminal| event_loop(terminal, &mut app, &signal.got));
+    let got = signal.got.load(Ordering::SeqCst);
+    signal.unregister();
+    if got != 0 {
+        let kept = app.terminate();
+        drop(app);
+        let name = signal_name(got);
+        match kept {
+            Some(f) => eprintln!(
+                "evplan: stopped by {name}; the unsaved edits are in {} (offered when you open the trip again)",
+                f.display()
+            ),
+            None => eprintln!("evplan: stopped by {name}; there were no unsaved edits"),
+        }
+        std::process::exit(128 + got as i32);
+    }
+    result
+}
+
+/// The zone calendar imports convert to: `TZ` when it names an IANA zone, else Europe/Berlin.
+fn local_zone() -> chrono_tz::Tz {
+    std::env::var("TZ")
+        .ok()
+        .and_then(|v| crate::interop::tz::from_env_value(&v))
+        .unwrap_or(crate::interop::tz::DEFAULT_TZ)
+}
+
+/// The signal handlers of [`run`]: the first signal sets `got` to its
+/// number; a second one, while the first is being handled, exits at once.
+struct Signals {
+    got: Arc<AtomicUsize>,
+    ids: Vec<signal_hook::SigId>,
+}
+
+impl Signals {
+    fn register() -> std::io::Result<Signals> {
+        let got = Arc::new(AtomicUsize::new(0));
+        let seen = Arc::new(AtomicBool::new(false));
+        let mut ids = Vec::new();
+        for sig in SIGNALS {
+            // In order: exit when one was seen before, then mark this one seen.
+            ids.push(signal_hook::flag::register_conditional_shutdown(
+                sig,
+                128 + sig,
+                Arc::clone(&seen),
+            )?);
+            ids.push(signal_hook::flag::register(sig, Arc::clone(&seen))?);
+            ids.push(signal_hook::flag::register_usize(
+                sig,
+                Arc::clone(&got),
+                sig as usize,
+            )?);
+        }
+        Ok(Signals { got, ids })
+    }
+
+    fn unregister(self) {
+        for id in self.ids {
+            signal_hook::low_level::unregister(id);
+        }
+    }
+}
+
+/// `SIGTERM` for 15, and so on.
+fn signal_name(sig: usize) -> String {
+    signal_hook::low_level::signal_name(sig as i32)
+        .map_or_else(|| format!("signal {sig}"), str::to_string)
 }
 
 /// Runs `f` on the real terminal (raw mode, alternate screen, mouse) and
@@ -104,27 +191,19 @@ pub fn load_keymap(dirs: Option<&Dirs>) -> (Keymap, Vec<String>) {
 /// Opens the first trip: the one asked for, else the last one, else a new one.
 fn start(app: &mut App, trip: Option<PathBuf>, keymap_problems: Vec<String>) {
     match trip {
-        Some(p) if !p.exists() => {
-            app.path = Some(p.clone());
-            app.status = Some(app::Status {
-                text: format!("new trip: Ctrl-S saves it to {}", p.display()),
-                error: false,
-            });
-        }
+        Some(p) if !p.exists() => app.new_trip_at(&p),
         Some(p) => {
             app.open(&p);
         }
-        None => {
-            if let Some(last) = app.recent.iter().find(|p| p.exists()).cloned() {
+        None => match app.recent.iter().find(|p| p.exists()).cloned() {
+            Some(last) => {
                 app.open(&last);
             }
-        }
+            None => app.check_recovery(),
+        },
     }
     if !keymap_problems.is_empty() {
-        app.overlay = Some(Overlay::Message {
-            title: "Problems in keymap.toml".into(),
-            lines: keymap_problems,
-        });
+        app.show(Overlay::message("Problems in keymap.toml", keymap_problems));
     }
 }
 
@@ -183,14 +262,16 @@ pub fn action_of(app: &App, ev: &Event) -> Option<Action> {
     }
 }
 
-/// Draw, wait for input or the tick, apply input, apply worker messages; until quit.
+/// Draw, wait for input or the tick, apply input, apply worker messages;
+/// until quit or a signal (`signal` nonzero).
 fn event_loop(
     terminal: &mut Terminal<CrosstermBackend<Stdout>>,
     app: &mut App,
+    signal: &AtomicUsize,
 ) -> anyhow::Result<()> {
     let size = terminal.size()?;
     app.update(Action::Resize(size.width, size.height));
-    while !app.quit {
+    while !app.quit && signal.load(Ordering::SeqCst) == 0 {
         terminal.draw(|f| view::draw(f, app))?;
         let tick = if app.busy() { TICK_BUSY } else { TICK_IDLE };
         if event::poll(tick)? {

@@ -87,6 +87,12 @@ pub enum Action {
     NewTrip,
     /// Undo the last change to the trip.
     Undo,
+    /// Import an iCalendar file into the trip.
+    ImportIcs,
+    /// Export the plan as an iCalendar file.
+    ExportIcs,
+    /// Export the plan as a GeoJSON file.
+    ExportGeojson,
     /// Move the selection up.
     Up,
     /// Move the selection down.
@@ -173,6 +179,12 @@ pub enum Action {
     SaveAndQuit,
     /// Quit dialog: quit without saving.
     DiscardAndQuit,
+    /// Recovery dialog: restore the unsaved edits.
+    RecoverRestore,
+    /// Recovery dialog: delete the recovery file.
+    RecoverDiscard,
+    /// Recovery dialog: leave the recovery file for later.
+    RecoverKeep,
     /// A left click at a screen cell.
     Click {
         /// Column.
@@ -219,6 +231,9 @@ pub const BINDABLE: &[(&str, Action, &str, &str)] = &[
     ("open_sample", Action::OpenSample, "samples", "open one of the sample trips"),
     ("new_trip", Action::NewTrip, "new", "start a new trip"),
     ("undo", Action::Undo, "undo", "undo the last change to the trip"),
+    ("import_ics", Action::ImportIcs, "import .ics", "import a calendar (.ics) into the trip"),
+    ("export_ics", Action::ExportIcs, "export .ics", "export the plan as a calendar (.ics)"),
+    ("export_geojson", Action::ExportGeojson, "export map", "export the plan as GeoJSON (stops, stations, legs)"),
     ("up", Action::Up, "up", "move up"),
     ("down", Action::Down, "down", "move down"),
     ("page_up", Action::PageUp, "page up", "move a page up"),
@@ -261,6 +276,9 @@ pub const BINDABLE: &[(&str, Action, &str, &str)] = &[
     ("clear_field", Action::ClearField, "clear", "clear the field"),
     ("save_and_quit", Action::SaveAndQuit, "save+quit", "save, then quit"),
     ("discard_and_quit", Action::DiscardAndQuit, "discard", "quit without saving"),
+    ("recover_restore", Action::RecoverRestore, "restore", "restore the unsaved edits (the trip is then unsaved)"),
+    ("recover_discard", Action::RecoverDiscard, "discard", "delete the recovery file"),
+    ("recover_keep", Action::RecoverKeep, "keep for later", "keep the recovery file, offered again next time"),
 ];
 
 impl Action {

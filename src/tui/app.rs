@@ -3,13 +3,17 @@
 //!
 //! The handlers live in submodules: [`edit`] (the trip and its forms),
 //! [`files`] (open, save, the quit dialog), [`plan`] (sliders, solver,
-//! worker messages), [`nav`] (overlays, results) and [`mouse`].
+//! worker messages), [`nav`] (overlays, results), [`mouse`], [`recover`]
+//! (the recovery file of unsaved edits) and [`interop`] (calendar import,
+//! calendar and GeoJSON export).
 
 mod edit;
 mod files;
+mod interop;
 mod mouse;
 mod nav;
 mod plan;
+mod recover;
 
 use std::path::PathBuf;
 
@@ -17,6 +21,7 @@ use chrono::NaiveDate;
 
 pub use files::{Picker, PickerPurpose, new_trip};
 pub use plan::{BUDGETS_S, Readout, RunState, solver_label};
+pub use recover::RecoveryOffer;
 
 use super::action::{Action, Pane, ResultsView};
 use super::dirs::Dirs;
@@ -42,6 +47,8 @@ pub struct Options {
     pub today: NaiveDate,
     /// Relative paths typed in the file dialogs resolve here (`None`: the working folder).
     pub base_dir: Option<PathBuf>,
+    /// The local zone calendar times are converted to on import.
+    pub tz: chrono_tz::Tz,
 }
 
 /// A line in the top bar.
@@ -109,7 +116,22 @@ pub enum Overlay {
         title: String,
         /// Its lines.
         lines: Vec<String>,
+        /// First line shown.
+        scroll: usize,
     },
+    /// "Restore unsaved edits?" at start, for a recovery file.
+    Recovery(Box<RecoveryOffer>),
+}
+
+impl Overlay {
+    /// A message box, scrolled to the top.
+    pub fn message(title: impl Into<String>, lines: Vec<String>) -> Overlay {
+        Overlay::Message {
+            title: title.into(),
+            lines,
+            scroll: 0,
+        }
+    }
 }
 
 /// The whole planner.
@@ -139,6 +161,8 @@ pub struct App {
     best_known: Vec<(u64, f64)>,
     /// The open overlay.
     pub overlay: Option<Overlay>,
+    /// Overlays waiting for the open one to close (e.g. a recovery offer and warnings at start).
+    queued: Vec<Overlay>,
     /// The top-bar message.
     pub status: Option<Status>,
     /// The key table.
@@ -156,6 +180,8 @@ pub struct App {
     pub quit: bool,
     /// Fixed settings.
     pub opts: Options,
+    /// The recovery file of the unsaved edits.
+    recovery: recover::Recovery,
 }
 
 impl App {
@@ -163,6 +189,7 @@ impl App {
     pub fn new(opts: Options, keymap: Keymap, dirs: Option<Dirs>) -> App {
         let trip = new_trip(opts.today);
         let recent = dirs.as_ref().map(Dirs::load_recent).unwrap_or_default();
+        let recovery = recover::Recovery::new(dirs.as_ref());
         let (worker, status) = match Worker::spawn() {
             Ok(w) => (Some(w), None),
             Err(e) => (
@@ -195,6 +222,7 @@ impl App {
             plan: None,
             best_known: Vec::new(),
             overlay: None,
+            queued: Vec::new(),
             status,
             keymap,
             dirs,
@@ -204,6 +232,7 @@ impl App {
             size: (80, 24),
             quit: false,
             opts,
+            recovery,
         };
         app.revalidate();
         app
@@ -232,6 +261,7 @@ impl App {
             Some(Overlay::Picker(_)) => vec![Context::Picker],
             Some(Overlay::ConfirmQuit) => vec![Context::Confirm],
             Some(Overlay::Message { .. }) => vec![Context::Message],
+            Some(Overlay::Recovery(_)) => vec![Context::Recovery],
             None => vec![pane_context(self.focus), Context::Global],
         }
     }
@@ -244,8 +274,17 @@ impl App {
             .count()
     }
 
-    /// Applies one action: the only place where state changes.
+    /// Applies one action: the only place where state changes. After an
+    /// action that may have changed the trip, the recovery file follows it.
     pub fn update(&mut self, action: Action) {
+        let may_edit = !matches!(action, Action::Worker(_) | Action::Resize(..));
+        self.apply(action);
+        if may_edit {
+            self.sync_recovery();
+        }
+    }
+
+    fn apply(&mut self, action: Action) {
         match action {
             Action::Worker(u) => return self.on_worker(*u),
             Action::Resize(w, h) => {
@@ -258,7 +297,12 @@ impl App {
             _ => {}
         }
         match self.overlay.take() {
-            Some(overlay) => self.on_overlay(overlay, action),
+            Some(overlay) => {
+                self.on_overlay(overlay, action);
+                if self.overlay.is_none() && !self.queued.is_empty() {
+                    self.overlay = Some(self.queued.remove(0));
+                }
+            }
             None => {
                 self.status = None;
                 if !self.on_global(&action) {
@@ -291,6 +335,9 @@ impl App {
             Action::OpenSample => self.open_picker(PickerPurpose::Sample),
             Action::NewTrip => self.new_trip(),
             Action::Undo => self.undo(),
+            Action::ImportIcs => self.open_picker(PickerPurpose::ImportIcs),
+            Action::ExportIcs => self.start_export(PickerPurpose::ExportIcs),
+            Action::ExportGeojson => self.start_export(PickerPurpose::ExportGeojson),
             _ => return false,
         }
         true
@@ -336,6 +383,15 @@ impl App {
         self.issues = validate(&self.trip);
         let n = self.trip.events.len();
         self.trip_pane.selected = self.trip_pane.selected.min(n.saturating_sub(1));
+    }
+
+    /// Shows an overlay now, or after the open one closes.
+    pub(crate) fn show(&mut self, overlay: Overlay) {
+        if self.overlay.is_some() {
+            self.queued.push(overlay);
+        } else {
+            self.overlay = Some(overlay);
+        }
     }
 
     /// A status message.

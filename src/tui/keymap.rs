@@ -42,11 +42,13 @@ pub enum Context {
     Help,
     /// A message box.
     Message,
+    /// The "restore unsaved edits?" dialog.
+    Recovery,
 }
 
 impl Context {
     /// All contexts, in help order.
-    pub const ALL: [Context; 10] = [
+    pub const ALL: [Context; 11] = [
         Context::Global,
         Context::Trip,
         Context::Prefs,
@@ -57,6 +59,7 @@ impl Context {
         Context::Confirm,
         Context::Help,
         Context::Message,
+        Context::Recovery,
     ];
 
     /// The section name in `keymap.toml`.
@@ -72,6 +75,7 @@ impl Context {
             Context::Confirm => "confirm",
             Context::Help => "help",
             Context::Message => "message",
+            Context::Recovery => "recovery",
         }
     }
 
@@ -88,6 +92,7 @@ impl Context {
             Context::Confirm => "Unsaved changes",
             Context::Help => "Help",
             Context::Message => "Messages",
+            Context::Recovery => "Recovery file",
         }
     }
 
@@ -115,6 +120,9 @@ pub const DEFAULTS: &[(Context, &str, &[&str])] = &[
     (Context::Global, "open_sample", &["O"]),
     (Context::Global, "new_trip", &["N"]),
     (Context::Global, "undo", &["u"]),
+    (Context::Global, "import_ics", &["i"]),
+    (Context::Global, "export_ics", &["E"]),
+    (Context::Global, "export_geojson", &["M"]),
     (Context::Trip, "add_event", &["a"]),
     (Context::Trip, "edit_event", &["enter", "e"]),
     (Context::Trip, "delete_event", &["d", "delete"]),
@@ -179,6 +187,13 @@ pub const DEFAULTS: &[(Context, &str, &[&str])] = &[
     (Context::Help, "page_up", &["pageup"]),
     (Context::Help, "page_down", &["pagedown", "space"]),
     (Context::Message, "back", &["esc", "enter", "q", "space"]),
+    (Context::Message, "up", &["up", "k"]),
+    (Context::Message, "down", &["down", "j"]),
+    (Context::Message, "page_up", &["pageup"]),
+    (Context::Message, "page_down", &["pagedown"]),
+    (Context::Recovery, "recover_restore", &["r"]),
+    (Context::Recovery, "recover_discard", &["d"]),
+    (Context::Recovery, "recover_keep", &["k", "esc"]),
 ];
 
 /// One binding of the table.

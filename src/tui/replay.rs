@@ -96,6 +96,7 @@ pub fn run_script(
         iterations: Some(set.iterations),
         today: set.date,
         base_dir: Some(out.clone()),
+        tz: set.tz,
     };
     let mut app = App::new(opts, keymap, Some(dirs));
     if let Some(name) = &set.solver {
@@ -223,6 +224,9 @@ impl Replay {
                 }));
             }
             Step::Wait => self.wait(line),
+            Step::Terminate => {
+                self.app.terminate();
+            }
             Step::Snapshot(name) => self.snapshot(term, &name)?,
             Step::Expect(text) => {
                 draw(term, &self.app)?;

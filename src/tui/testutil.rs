@@ -23,6 +23,7 @@ pub fn options() -> Options {
         iterations: Some(50),
         today: NaiveDate::from_ymd_opt(2026, 12, 14).unwrap_or_default(),
         base_dir: None,
+        tz: crate::interop::tz::DEFAULT_TZ,
     }
 }
 

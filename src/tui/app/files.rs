@@ -1,5 +1,6 @@
-//! Files: a new trip, open (recent files and samples), save, save as, and
-//! the "unsaved changes" dialog on quit.
+//! Files: a new trip, open (recent files and samples), save, save as, the
+//! file dialog (also for calendar import and plan export, see [`super::interop`])
+//! and the "unsaved changes" dialog on quit.
 
 use std::path::{Path, PathBuf};
 
@@ -24,6 +25,22 @@ pub enum PickerPurpose {
         /// Quit after saving.
         then_quit: bool,
     },
+    /// Import an iCalendar file into the trip.
+    ImportIcs,
+    /// Export the plan as iCalendar.
+    ExportIcs,
+    /// Export the plan as GeoJSON.
+    ExportGeojson,
+}
+
+impl PickerPurpose {
+    /// True when the dialog writes the file typed (it then has a default path, no list).
+    pub fn writes(self) -> bool {
+        matches!(
+            self,
+            PickerPurpose::SaveAs { .. } | PickerPurpose::ExportIcs | PickerPurpose::ExportGeojson
+        )
+    }
 }
 
 /// The open / save-as dialog.
@@ -33,7 +50,7 @@ pub struct Picker {
     pub purpose: PickerPurpose,
     /// The path typed.
     pub input: Input,
-    /// Files to choose from (opening only).
+    /// Files to choose from (opening and importing).
     pub entries: Vec<PathBuf>,
     /// The chosen entry.
     pub selected: usize,
@@ -79,21 +96,20 @@ pub fn new_trip(today: NaiveDate) -> Trip {
 }
 
 impl App {
-    /// Opens a trip file; problems go to a message box and the current trip stays.
+    /// Opens a trip file; problems go to a message box and the current trip
+    /// stays. A recovery file of the trip newer than it is offered.
     pub fn open(&mut self, path: &Path) -> bool {
         match io::load(path) {
             Ok(loaded) => {
                 self.replace_trip(loaded.trip, Some(path.to_path_buf()));
                 let n = loaded.warnings.len();
                 self.remember(path);
+                self.say(format!("opened {}", path.display()));
+                self.check_recovery();
                 if n > 0 {
                     let lines = loaded.warnings.iter().map(ToString::to_string).collect();
-                    self.overlay = Some(Overlay::Message {
-                        title: format!("{n} warning(s)"),
-                        lines,
-                    });
+                    self.show(Overlay::message(format!("{n} warning(s)"), lines));
                 }
-                self.say(format!("opened {}", path.display()));
                 true
             }
             Err(e) => {
@@ -101,23 +117,33 @@ impl App {
                 if lines.is_empty() {
                     lines.push(e.to_string());
                 }
-                self.overlay = Some(Overlay::Message {
-                    title: format!("Cannot open {}", path.display()),
+                self.show(Overlay::message(
+                    format!("Cannot open {}", path.display()),
                     lines,
-                });
+                ));
                 false
             }
         }
+    }
+
+    /// Starts a new trip to be saved at `path` (a file that does not exist yet).
+    pub fn new_trip_at(&mut self, path: &Path) {
+        self.replace_trip(new_trip(self.opts.today), Some(path.to_path_buf()));
+        self.say(format!("new trip: Ctrl-S saves it to {}", path.display()));
+        self.check_recovery();
     }
 
     /// Starts over with a new trip.
     pub(super) fn new_trip(&mut self) {
         self.replace_trip(new_trip(self.opts.today), None);
         self.say("new trip: t for name and start, p for places, a to add events");
+        self.check_recovery();
     }
 
-    /// Makes `trip` the current one, as it is on disk.
+    /// Makes `trip` the current one, as it is on disk. Unsaved edits of the
+    /// trip before stay in its recovery file.
     fn replace_trip(&mut self, trip: Trip, path: Option<PathBuf>) {
+        self.leave_recovery();
         if let Some(w) = self.worker() {
             w.cancel();
         }
@@ -156,7 +182,7 @@ impl App {
     }
 
     /// Saves to `path`; true on success.
-    fn save_to(&mut self, path: &Path) -> bool {
+    pub(super) fn save_to(&mut self, path: &Path) -> bool {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty())
             && let Err(e) = std::fs::create_dir_all(dir)
         {
@@ -195,13 +221,20 @@ impl App {
             }
             PickerPurpose::Sample => (Input::default(), self.samples.clone()),
             PickerPurpose::SaveAs { .. } => {
-                let default = self.path.clone().unwrap_or_else(|| {
-                    let name = file_name_for(&self.trip.name);
-                    self.dirs
-                        .as_ref()
-                        .map_or_else(|| PathBuf::from(&name), |d| d.trips_dir().join(&name))
-                });
+                let default = self
+                    .path
+                    .clone()
+                    .unwrap_or_else(|| self.default_path("toml"));
                 (Input::new(default.display().to_string()), Vec::new())
+            }
+            PickerPurpose::ImportIcs => (Input::default(), self.calendar_files()),
+            PickerPurpose::ExportIcs => {
+                let p = self.export_default("ics");
+                (Input::new(p.display().to_string()), Vec::new())
+            }
+            PickerPurpose::ExportGeojson => {
+                let p = self.export_default("geojson");
+                (Input::new(p.display().to_string()), Vec::new())
             }
         };
         self.overlay = Some(Overlay::Picker(Picker {
@@ -213,8 +246,17 @@ impl App {
         }));
     }
 
+    /// Where a new trip's file goes: `<data>/trips/<trip-name>.<ext>`.
+    pub(super) fn default_path(&self, ext: &str) -> PathBuf {
+        let name = file_name_for(&self.trip.name);
+        let name = Path::new(&name).with_extension(ext);
+        self.dirs
+            .as_ref()
+            .map_or_else(|| name.clone(), |d| d.trips_dir().join(&name))
+    }
+
     /// A typed path, relative to the base folder when one is set.
-    fn resolve(&self, typed: &str) -> PathBuf {
+    pub(super) fn resolve(&self, typed: &str) -> PathBuf {
         let p = PathBuf::from(typed.trim());
         match &self.opts.base_dir {
             Some(base) if p.is_relative() => base.join(p),
@@ -253,6 +295,17 @@ impl App {
                         }
                         p.error = self.status.as_ref().map(|s| s.text.clone());
                     }
+                    PickerPurpose::ImportIcs => {
+                        // Success and failure both end in a message box.
+                        self.import_calendar(&target);
+                        return;
+                    }
+                    PickerPurpose::ExportIcs | PickerPurpose::ExportGeojson => {
+                        match self.export_plan(p.purpose, &target) {
+                            Ok(()) => return,
+                            Err(e) => p.error = Some(e),
+                        }
+                    }
                 }
             }
             other => {
@@ -273,11 +326,13 @@ impl App {
         }
     }
 
-    /// Stops the worker and quits.
+    /// Stops the worker and quits; edits not saved by now are discarded, so
+    /// their recovery file goes too.
     fn finish(&mut self) {
         if let Some(w) = self.worker() {
             w.cancel();
         }
+        self.discard_recovery();
         self.quit = true;
     }
 

@@ -3,6 +3,7 @@
 
 use super::{App, Overlay};
 use crate::tui::action::{Action, ResultsView};
+use crate::tui::view::overlay;
 
 impl App {
     /// Actions while an overlay is open; the overlay stays unless closed.
@@ -20,9 +21,27 @@ impl App {
                 self.overlay = Some(Overlay::Help { scroll });
             }
             Overlay::Message { .. } if action == Action::Back => {}
-            Overlay::Message { title, lines } => {
-                self.overlay = Some(Overlay::Message { title, lines })
+            Overlay::Message {
+                title,
+                lines,
+                scroll,
+            } => {
+                let scroll = match action {
+                    Action::Up => scroll.saturating_sub(1),
+                    Action::Down => scroll + 1,
+                    Action::PageUp => scroll.saturating_sub(10),
+                    Action::PageDown => scroll + 10,
+                    Action::First => 0,
+                    _ => scroll,
+                };
+                let scroll = scroll.min(overlay::message_max_scroll(&lines, self.size));
+                self.overlay = Some(Overlay::Message {
+                    title,
+                    lines,
+                    scroll,
+                })
             }
+            Overlay::Recovery(offer) => self.on_recovery(*offer, action),
             Overlay::ConfirmQuit => self.on_confirm(action),
             Overlay::Picker(p) => self.on_picker(p, action),
             Overlay::Form(f) => self.on_form(f, action),

@@ -222,10 +222,7 @@ fn every_screen_draws_at_every_size_without_panicking() {
             "fixed",
         ))),
         Some(Overlay::ConfirmQuit),
-        Some(Overlay::Message {
-            title: "m".into(),
-            lines: vec!["a long line ".repeat(20)],
-        }),
+        Some(Overlay::message("m", vec!["a long line ".repeat(20)])),
     ];
     let sizes = [
         (1, 1),

@@ -7,6 +7,7 @@
 //! solver bfd             # the solver chosen at start (default: the app's default)
 //! date 2026-12-14        # "today", the first day of a new trip (default 2026-12-14)
 //! size 120x40            # the screen (default: the --size option)
+//! tz Europe/Berlin       # the zone calendar imports convert to (default Europe/Berlin)
 //! # steps
 //! key a                  # one or more keys: a, K, enter, esc, tab, ctrl-s, shift-up, f1, space
 //! keys j j enter         # the same
@@ -17,6 +18,7 @@
 //! snapshot after-solve   # writes after-solve.txt
 //! expect Charging        # fails the replay unless the screen shows this text
 //! expect-not panicked    # fails it if the screen shows this text
+//! terminate              # as on SIGTERM: unsaved edits to the recovery file, then quit
 //! ```
 
 use chrono::NaiveDate;
@@ -36,6 +38,8 @@ pub struct Settings {
     pub date: NaiveDate,
     /// The screen size, when the script sets it.
     pub size: Option<(u16, u16)>,
+    /// The local zone of calendar imports.
+    pub tz: chrono_tz::Tz,
 }
 
 impl Default for Settings {
@@ -46,6 +50,7 @@ impl Default for Settings {
             solver: None,
             date: NaiveDate::from_ymd_opt(2026, 12, 14).unwrap_or_default(),
             size: None,
+            tz: crate::interop::tz::DEFAULT_TZ,
         }
     }
 }
@@ -69,6 +74,8 @@ pub enum Step {
     Expect(String),
     /// The screen must not show this text.
     ExpectNot(String),
+    /// What a SIGTERM does: the recovery file is written and the app quits.
+    Terminate,
 }
 
 /// A parsed script: settings, then steps with their line numbers.
@@ -117,7 +124,10 @@ pub fn parse(text: &str) -> Result<Script, String> {
         } else {
             rest.split(" #").next().unwrap_or("").trim()
         };
-        let setting = matches!(word, "seed" | "iterations" | "solver" | "date" | "size");
+        let setting = matches!(
+            word,
+            "seed" | "iterations" | "solver" | "date" | "size" | "tz"
+        );
         if setting && !script.steps.is_empty() {
             return Err(err(format!("`{word}` must come before the first step")));
         }
@@ -148,6 +158,14 @@ pub fn parse(text: &str) -> Result<Script, String> {
                 s.size = Some(parse_size(arg).map_err(err)?);
                 None
             }
+            "tz" => {
+                s.tz = arg.parse().map_err(|_| {
+                    err(format!(
+                        "`{arg}` is not an IANA time zone name such as Europe/Berlin"
+                    ))
+                })?;
+                None
+            }
             "key" | "keys" => {
                 let chords = arg
                     .split_whitespace()
@@ -175,6 +193,7 @@ pub fn parse(text: &str) -> Result<Script, String> {
                 Some(Step::Click(*x, *y))
             }
             "wait" | "wait-for-solver" => Some(Step::Wait),
+            "terminate" => Some(Step::Terminate),
             "snapshot" => {
                 let ok = !arg.is_empty()
                     && arg

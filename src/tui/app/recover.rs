@@ -1,0 +1,310 @@
+//! The recovery file of unsaved edits (issue 7; the files are in
+//! [`crate::tui::recovery`]): kept in step with the trip after every
+//! action, removed on save and on a quit that discards, offered when a trip
+//! is opened and a recovery file newer than it exists.
+
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+use super::{App, Overlay};
+use crate::model::Trip;
+use crate::tui::action::Action;
+use crate::tui::dirs::Dirs;
+use crate::tui::recovery::{Candidate, Found, Store, differences};
+
+/// The app's side of the recovery file.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Recovery {
+    /// Where recovery files go (`None`: the platform has no data folder).
+    store: Option<Store>,
+    /// The file this session wrote last and the trip in it.
+    written: Option<(PathBuf, Trip)>,
+    /// The last write error shown (so it is shown once).
+    error: Option<String>,
+    /// More recovery files of the trip to offer after the one shown.
+    queue: Vec<Found>,
+}
+
+impl Recovery {
+    /// The recovery side of an app with these folders.
+    pub(super) fn new(dirs: Option<&Dirs>) -> Recovery {
+        Recovery {
+            store: dirs.map(|d| Store::in_data_dir(&d.data)),
+            ..Recovery::default()
+        }
+    }
+}
+
+/// "Restore unsaved edits?": a recovery file newer than the trip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecoveryOffer {
+    /// The recovery file and its trip.
+    pub found: Found,
+    /// The trip file it belongs to (`None`: a new trip never saved).
+    pub trip_path: Option<PathBuf>,
+    /// When the trip file was last written.
+    pub trip_written: Option<SystemTime>,
+    /// What the recovered trip changes, in words.
+    pub changes: Vec<String>,
+    /// How many more recovery files of this trip follow.
+    pub more: usize,
+}
+
+impl App {
+    /// The live recovery file of the current trip, if there is a store.
+    pub fn recovery_file(&self) -> Option<PathBuf> {
+        self.recovery
+            .store
+            .as_ref()
+            .map(|s| s.file(self.path.as_deref()))
+    }
+
+    /// Brings the recovery file in step with the trip: written when there
+    /// are unsaved edits (only when they changed), removed when there are none.
+    pub(super) fn sync_recovery(&mut self) {
+        if self.quit {
+            return;
+        }
+        let Some(store) = self.recovery.store.clone() else {
+            return;
+        };
+        if !self.dirty() {
+            if let Some((file, _)) = self.recovery.written.take() {
+                self.remove_recovery_file(&file);
+            }
+            return;
+        }
+        let target = store.file(self.path.as_deref());
+        if matches!(&self.recovery.written, Some((f, t)) if *f == target && *t == self.trip) {
+            return;
+        }
+        match store.write(self.path.as_deref(), &self.trip) {
+            Ok(file) => {
+                if let Some((old, _)) = self.recovery.written.take()
+                    && old != file
+                {
+                    self.remove_recovery_file(&old);
+                }
+                self.recovery.written = Some((file, self.trip.clone()));
+                self.recovery.error = None;
+            }
+            Err(e) => {
+                let msg = format!(
+                    "cannot write the recovery file {}: {e} (unsaved edits are not protected)",
+                    target.display()
+                );
+                if self.recovery.error.as_ref() != Some(&msg) {
+                    self.warn(msg.clone());
+                    self.recovery.error = Some(msg);
+                }
+            }
+        }
+    }
+
+    /// Removes a recovery file this session wrote; a failure is shown.
+    fn remove_recovery_file(&mut self, file: &Path) {
+        match std::fs::remove_file(file) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => self.warn(format!(
+                "cannot remove the recovery file {}: {e}",
+                file.display()
+            )),
+        }
+    }
+
+    /// The trip is about to be replaced: its unsaved edits stay in its
+    /// recovery file (said in the status line), which this session lets go.
+    pub(super) fn leave_recovery(&mut self) {
+        self.sync_recovery();
+        self.recovery.queue.clear();
+        if let Some((file, _)) = self.recovery.written.take() {
+            self.warn(format!(
+                "the unsaved edits of {} are kept in {}",
+                self.trip.name,
+                file.display()
+            ));
+        }
+    }
+
+    /// Quitting without saving: the recovery file goes.
+    pub(super) fn discard_recovery(&mut self) {
+        if let Some((file, _)) = self.recovery.written.take() {
+            self.remove_recovery_file(&file);
+        }
+    }
+
+    /// A signal ends the app: the unsaved edits are written to the recovery
+    /// file (if they are not there yet) and the app quits; that file, if any.
+    pub fn terminate(&mut self) -> Option<PathBuf> {
+        if self.dirty() {
+            // Written anew, whatever this session believes is on disk.
+            self.recovery.written = None;
+        }
+        self.sync_recovery();
+        if let Some(w) = self.worker() {
+            w.cancel();
+        }
+        self.quit = true;
+        self.recovery.written.as_ref().map(|(f, _)| f.clone())
+    }
+
+    /// Looks for recovery files of the trip just opened: offers the newest
+    /// one newer than the trip file, moves aside what cannot be read (and
+    /// says so), drops those equal to the trip (nothing is lost).
+    pub fn check_recovery(&mut self) {
+        let Some(store) = self.recovery.store.clone() else {
+            return;
+        };
+        let path = self.path.clone();
+        let trip_written = path
+            .as_ref()
+            .and_then(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
+        let mut offers: Vec<Found> = Vec::new();
+        let mut corrupt: Vec<String> = Vec::new();
+        let mut older: Vec<String> = Vec::new();
+        for c in store.candidates(path.as_deref()) {
+            match c {
+                Candidate::Corrupt { file, reason, .. } => {
+                    corrupt.push(format!("{}:", file.display()));
+                    corrupt.push(format!("  {reason}"));
+                    match store.move_aside(&file, path.as_deref(), "corrupt") {
+                        Ok(to) => corrupt.push(format!(
+                            "  It is not used. It was moved to {} — look at it, then delete it.",
+                            to.display()
+                        )),
+                        Err(e) => corrupt.push(format!(
+                            "  It is not used, and it could not be moved aside ({e}); this session's edits will overwrite it."
+                        )),
+                    }
+                }
+                Candidate::Found(f) if f.trip == self.trip => {
+                    // The same as the trip: it holds nothing unsaved.
+                    let _ = std::fs::remove_file(&f.file);
+                }
+                Candidate::Found(f) => {
+                    let newer = match (f.written, trip_written) {
+                        (Some(r), Some(t)) => r >= t,
+                        _ => true,
+                    };
+                    if newer {
+                        offers.push(*f);
+                    } else if !f.kept {
+                        // Older than the trip file: keep it, out of the way of this session.
+                        match store.move_aside(&f.file, path.as_deref(), "kept") {
+                            Ok(to) => older.push(to.display().to_string()),
+                            Err(e) => {
+                                older.push(format!("{} (cannot move it: {e})", f.file.display()))
+                            }
+                        }
+                    } else {
+                        older.push(f.file.display().to_string());
+                    }
+                }
+            }
+        }
+        if !older.is_empty() {
+            self.say(format!(
+                "{} recovery file(s) older than the trip are kept, not offered: {}",
+                older.len(),
+                older.join(", ")
+            ));
+        }
+        if !offers.is_empty() {
+            let first = offers.remove(0);
+            self.recovery.queue = offers;
+            self.offer(first);
+        }
+        if !corrupt.is_empty() {
+            self.show(Overlay::message("A recovery file cannot be read", corrupt));
+        }
+    }
+
+    /// Shows the dialog for one recovery file.
+    fn offer(&mut self, found: Found) {
+        let trip_written = self
+            .path
+            .as_ref()
+            .and_then(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
+        let mut changes = differences(&self.trip, &found.trip);
+        if changes.is_empty() {
+            changes.push("the same events; formatting or order of fields differs".into());
+        }
+        let offer = RecoveryOffer {
+            found,
+            trip_path: self.path.clone(),
+            trip_written,
+            changes,
+            more: self.recovery.queue.len(),
+        };
+        self.show(Overlay::Recovery(Box::new(offer)));
+    }
+
+    /// The recovery dialog: restore, discard, or keep for later.
+    pub(super) fn on_recovery(&mut self, offer: RecoveryOffer, action: Action) {
+        let Some(store) = self.recovery.store.clone() else {
+            return;
+        };
+        let file = offer.found.file.clone();
+        match action {
+            Action::RecoverRestore => {
+                self.set_trip(offer.found.trip);
+                self.sync_recovery();
+                let safe = self
+                    .recovery
+                    .written
+                    .as_ref()
+                    .is_some_and(|(_, t)| *t == self.trip);
+                if offer.found.kept && safe {
+                    // Its edits are in the live recovery file now.
+                    let _ = std::fs::remove_file(&file);
+                }
+                let more = self.recovery.queue.len();
+                self.recovery.queue.clear();
+                let rest = if more > 0 {
+                    format!(
+                        "; {more} more recovery file(s) stay in {}",
+                        store.dir.display()
+                    )
+                } else {
+                    String::new()
+                };
+                self.say(format!(
+                    "restored the unsaved edits: not saved yet (Ctrl-S saves, u undoes){rest}"
+                ));
+                return;
+            }
+            Action::RecoverDiscard => match std::fs::remove_file(&file) {
+                Ok(()) => self.say(format!("deleted the recovery file {}", file.display())),
+                Err(e) => self.warn(format!("cannot delete {}: {e}", file.display())),
+            },
+            Action::RecoverKeep | Action::Back => {
+                if offer.found.kept {
+                    self.say(format!("kept {} for later", file.display()));
+                } else {
+                    match store.move_aside(&file, offer.trip_path.as_deref(), "kept") {
+                        Ok(to) => self.say(format!(
+                            "kept for later as {} (offered again when you open this trip)",
+                            to.display()
+                        )),
+                        Err(e) => self.warn(format!(
+                            "cannot move {} aside: {e}; it stays, and edits now overwrite it",
+                            file.display()
+                        )),
+                    }
+                }
+            }
+            _ => {
+                self.overlay = Some(Overlay::Recovery(Box::new(offer)));
+                return;
+            }
+        }
+        if !self.recovery.queue.is_empty() {
+            let next = self.recovery.queue.remove(0);
+            self.offer(next);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
