@@ -13,7 +13,14 @@
 //! generated trips and prints the mean quality f(best known)/f(plan), where
 //! the best known plan is the best of all runs plus a longer reference run
 //! of every heuristic (`--reference` seconds). `tsptw` solves the Dumas
-//! TSPTW instances and prints the gap to the best known tour length.
+//! TSPTW instances and prints the gap to the best known tour length, per
+//! instance and per size class. `inspect` prints each solver's plan on
+//! generated trips. With `EVPLAN_STATS` set, `inspect` and `tsptw` also
+//! print each run's statistics.
+//!
+//! Every feasible plan of every mode is checked by the independent verifier
+//! (`verify::verify` on its plan JSON, what `evplan verify` runs); the last
+//! line is the tally of plans checked and rejected, which must be 0.
 
 use std::cell::Cell;
 use std::time::{Duration, Instant};
@@ -194,7 +201,12 @@ fn quality(o: &Opts) {
                 .map(|s| run(s, &inst, budget, seed))
                 .collect();
             for (name, (sol, _)) in o.solvers.iter().zip(&results) {
-                check(&trip, &inst, sol, &format!("{name} N={n} seed={}", 1000 + seed));
+                check(
+                    &trip,
+                    &inst,
+                    sol,
+                    &format!("{name} N={n} seed={}", 1000 + seed),
+                );
             }
             let mut best = results
                 .iter()
@@ -326,6 +338,9 @@ fn inspect(o: &Opts) {
     }
 }
 
+/// Per solver in one size class: infeasible plans, gaps of the feasible ones.
+type ClassTally = (usize, Vec<f64>);
+
 /// The Dumas TSPTW instances: feasible at the budget, gap to the best known.
 fn tsptw(o: &Opts) {
     use evplan::bench::tsptw::{Tsptw, instance_files, read_best_known};
@@ -344,8 +359,8 @@ fn tsptw(o: &Opts) {
     );
     let mut gaps = vec![Vec::new(); solvers.len()];
     let mut infeasible = vec![0usize; solvers.len()];
-    // Per size class (n20, n40, ...) and solver: feasible, infeasible, gaps.
-    let mut classes: Vec<(String, Vec<(usize, Vec<f64>)>)> = Vec::new();
+    // Per size class (n20, n40, ...) and solver: infeasible count, gaps.
+    let mut classes: Vec<(String, Vec<ClassTally>)> = Vec::new();
     for f in files
         .iter()
         .filter(|f| f.to_string_lossy().contains(&o.filter))
@@ -374,6 +389,15 @@ fn tsptw(o: &Opts) {
                 1,
             );
             check(&trip, &inst, &sol, &format!("{name} {stem}"));
+            if std::env::var("EVPLAN_STATS").is_ok() {
+                eprintln!("{stem} {name}: {} iterations", sol.iterations);
+                for (k, v) in &sol.stats {
+                    eprintln!("    {k}: {v}");
+                }
+                for v in evplan::eval::Report::new(&inst, &sol.route).violations {
+                    eprintln!("    {}", evplan::eval::Report::describe(&inst, &v));
+                }
+            }
             if sol.cost.feasible() {
                 let gap = (sol.cost.distance_km - bk) / bk;
                 gaps[k].push(gap);
