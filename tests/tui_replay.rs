@@ -5,8 +5,11 @@
 
 use std::path::{Path, PathBuf};
 
+use evplan::interop::ImportOptions;
 use evplan::model::{EventKind, Location};
+use evplan::tui::recovery::Store;
 use evplan::tui::replay::{ReplayOutcome, run_script};
+use icalendar::{Calendar, CalendarComponent, Component};
 
 fn data(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -175,4 +178,221 @@ fn failures_and_bad_input_are_reported() {
     let err = run_script(&script, Some(&bad_trip), (80, 24), &tmp.path().join("out"))
         .expect_err("bad trip");
     assert!(err.to_string().contains("cannot open"), "{err}");
+}
+
+/// Copies a file of the source tree into `dir`; the copy.
+fn copy_into(src: &Path, dir: &Path) -> PathBuf {
+    std::fs::create_dir_all(dir).expect("folder");
+    let to = dir.join(src.file_name().expect("a file name"));
+    std::fs::copy(src, &to).expect("copy");
+    to
+}
+
+fn ics(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/ics")
+        .join(name)
+}
+
+fn run(script: &str, trip: Option<&Path>, out: &Path) -> ReplayOutcome {
+    match run_script(&data(script), trip, (80, 24), out) {
+        Ok(o) => o,
+        Err(e) => panic!("{script}: {e:#}"),
+    }
+}
+
+fn recovery_files(out: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(out.join("config/recovery"))
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+#[test]
+fn after_a_crash_the_unsaved_edits_are_offered_and_restored() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = tmp.path().join("out");
+    let trip = copy_into(&data("trips/two-days.toml"), &out);
+    let before = evplan::io::load(&trip).expect("loads").trip;
+    let o = run("recover-crash.replay", Some(&trip), &out);
+    assert_ok(&o);
+    assert!(!o.quit, "the first run ends without quitting, like a crash");
+    let store = Store::in_data_dir(&out.join("config"));
+    let live = store.file(Some(&trip));
+    assert!(live.exists(), "{:?}", recovery_files(&out));
+    assert_eq!(
+        evplan::io::load(&trip).expect("loads").trip,
+        before,
+        "the trip file itself is untouched"
+    );
+    let o = run("recover-restore.replay", Some(&trip), &out);
+    assert_ok(&o);
+    assert!(o.quit);
+    let after = evplan::io::load(&trip).expect("loads").trip;
+    let ids: Vec<&str> = after.events.iter().map(|e| e.id.as_str()).collect();
+    assert_eq!(ids.len(), before.events.len() - 2);
+    assert!(
+        !ids.contains(&"dentist") && !ids.contains(&"meeting"),
+        "{ids:?}"
+    );
+    assert!(
+        recovery_files(&out).is_empty(),
+        "saved: no recovery file left"
+    );
+}
+
+#[test]
+fn terminate_keeps_the_edits_and_a_corrupt_recovery_file_is_reported_not_used() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = tmp.path().join("out");
+    let trip = copy_into(&data("trips/two-days.toml"), &out);
+    let script = tmp.path().join("term.replay");
+    std::fs::write(&script, "key d\nterminate\n").expect("script");
+    let o = run_script(&script, Some(&trip), (80, 24), &out).expect("runs");
+    assert_ok(&o);
+    assert!(o.quit, "terminate quits");
+    let live = Store::in_data_dir(&out.join("config")).file(Some(&trip));
+    let text = std::fs::read_to_string(&live).expect("the edit is kept");
+    assert!(text.starts_with(evplan::tui::recovery::MAGIC));
+
+    // Damage it: the next start says so, moves it aside, and opens the trip as saved.
+    std::fs::write(&live, "format = 1\nname = \"half a file").expect("write");
+    std::fs::write(
+        &script,
+        "expect A recovery file cannot be read\nexpect not an evplan recovery file\nexpect It is not used\nexpect-not Restore unsaved\nkey esc\nexpect-not modified\nexpect Dentist\nkey q\n",
+    )
+    .expect("script");
+    let o = run_script(&script, Some(&trip), (100, 30), &out).expect("runs");
+    assert_ok(&o);
+    assert!(o.quit);
+    let files = recovery_files(&out);
+    assert!(
+        files.len() == 1 && files[0].ends_with(".corrupt-1.toml"),
+        "{files:?}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("config/recovery").join(&files[0])).expect("read"),
+        "format = 1\nname = \"half a file",
+        "kept as it was"
+    );
+}
+
+#[test]
+fn a_calendar_is_imported_with_every_event_accounted_for() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = tmp.path().join("out");
+    copy_into(&ics("missing-geo.ics"), &out);
+    copy_into(&ics("bad.ics"), &out);
+    let o = run(
+        "import-ics.replay",
+        Some(&data("trips/two-days.toml")),
+        &out,
+    );
+    assert_ok(&o);
+    assert!(o.quit);
+    compare_screens("import-ics.replay", &o);
+    // The calendar's phone call overlaps the trip's meeting: the trip was
+    // saved with that problem (reported in the import), so read it unchecked.
+    let saved_text = std::fs::read_to_string(out.join("imported.toml")).expect("saved");
+    let saved = evplan::io::parse_unchecked(&saved_text, "imported.toml").expect("reads");
+    // The same trip as the library's import (the TUI adds nothing of its own).
+    let base = evplan::io::load(&data("trips/two-days.toml"))
+        .expect("base")
+        .trip;
+    let text = std::fs::read_to_string(ics("missing-geo.ics")).expect("ics");
+    let imp = evplan::interop::import_ics(&text, Some(&base), &ImportOptions::default())
+        .expect("imports");
+    assert_eq!(saved, imp.trip);
+    assert!(!imp.unplaced.is_empty() && !imp.skipped.is_empty());
+    assert!(
+        imp.issues.iter().any(|i| i.code == "E025"),
+        "{:?}",
+        imp.issues
+    );
+    // Every event without a place and every skipped entry was on the report.
+    let report = ["report.txt", "report-end.txt"]
+        .iter()
+        .map(|f| std::fs::read_to_string(out.join(f)).expect("snapshot"))
+        .collect::<String>();
+    for u in &imp.unplaced {
+        assert!(report.contains(&u.id), "{} not listed:\n{report}", u.id);
+    }
+    for s in &imp.skipped {
+        let what: String = s.what.chars().take(20).collect();
+        assert!(report.contains(&what), "{} not listed:\n{report}", s.what);
+    }
+}
+
+#[test]
+fn the_plan_is_exported_as_ics_and_geojson_that_parse() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = tmp.path().join("out");
+    let trip_path = data("trips/two-days.toml");
+    let o = run("export.replay", Some(&trip_path), &out);
+    assert_ok(&o);
+    assert!(o.quit);
+    assert!(
+        !data("trips/two-days.ics").exists(),
+        "nothing written into the source tree"
+    );
+    let trip = evplan::io::load(&trip_path).expect("trip").trip;
+    let text = std::fs::read_to_string(out.join("plan.ics")).expect("plan.ics");
+    let again = std::fs::read_to_string(out.join("plan.ics.bak")).expect("the first export");
+    assert_eq!(
+        text, again,
+        "exporting the same plan again gives the same file"
+    );
+    let cal: Calendar = text.parse().expect("the .ics parses");
+    let events: Vec<&icalendar::Event> = cal
+        .components
+        .iter()
+        .filter_map(|c| match c {
+            CalendarComponent::Event(e) => Some(e),
+            _ => None,
+        })
+        .collect();
+    let summaries: Vec<&str> = events.iter().filter_map(|e| e.get_summary()).collect();
+    for e in trip.events.iter().filter(|e| e.kind_name() != "separator") {
+        assert!(
+            summaries.contains(&e.name.as_str()),
+            "{} missing in {summaries:?}",
+            e.name
+        );
+    }
+    assert!(summaries.iter().any(|s| s.starts_with("Drive to")));
+    let mut uids: Vec<&str> = events.iter().filter_map(|e| e.get_uid()).collect();
+    assert_eq!(uids.len(), events.len(), "every entry has a UID");
+    uids.sort();
+    uids.dedup();
+    assert_eq!(uids.len(), events.len(), "UIDs are unique");
+    assert!(
+        events
+            .iter()
+            .all(|e| e.get_start().is_some() && e.get_end().is_some())
+    );
+
+    let geo: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("route.geojson")).expect("read"))
+            .expect("the GeoJSON parses");
+    assert_eq!(geo["type"], "FeatureCollection");
+    let features = geo["features"].as_array().expect("features");
+    assert!(!features.is_empty());
+    let mut kinds = Vec::new();
+    for f in features {
+        assert_eq!(f["type"], "Feature");
+        assert!(f["properties"].is_object());
+        let g = &f["geometry"];
+        if !g.is_null() {
+            let t = g["type"].as_str().expect("geometry type");
+            assert!(matches!(t, "Point" | "LineString"), "{t}");
+            assert!(g["coordinates"].is_array());
+            kinds.push(t.to_string());
+        }
+    }
+    assert!(kinds.iter().any(|k| k == "Point") && kinds.iter().any(|k| k == "LineString"));
 }

@@ -131,6 +131,22 @@ pub fn parse(text: &str, file: &str) -> Result<Loaded, LoadError> {
     Err(LoadError::Invalid(problems))
 }
 
+/// Parses a trip file's text without the semantic checks (`validate`), for
+/// files the planner wrote itself, such as its recovery files, which may
+/// hold a trip the user is still fixing. Syntax and type errors still fail.
+pub fn parse_unchecked(text: &str, file: &str) -> Result<Trip, LoadError> {
+    let doc = DeTable::parse(text)
+        .map_err(|e| LoadError::Syntax(Box::new(syntax_problem(text, file, &e))))?;
+    let index = SpanIndex::new(text, &doc);
+    let mut sink = Sink::new(file, &index);
+    match items::read(doc.get_ref(), file, &mut sink) {
+        Some(read) if sink.problems.is_empty() => Ok(read.trip),
+        _ => Err(LoadError::Invalid(
+            sink.problems.into_iter().map(Problem::tidy).collect(),
+        )),
+    }
+}
+
 /// A TOML grammar error as a problem on its line.
 fn syntax_problem(text: &str, file: &str, e: &toml::de::Error) -> Problem {
     let index = SpanIndex::lines_only(text);

@@ -143,8 +143,9 @@ pub fn parse(text: &str, file: &Path, trip_path: Option<&Path>) -> Result<Trip, 
         ));
     }
     let name = file.display().to_string();
-    match io::parse(text, &name) {
-        Ok(loaded) => Ok(loaded.trip),
+    // Unchecked: unsaved edits may still have problems the user is fixing.
+    match io::parse_unchecked(text, &name) {
+        Ok(trip) => Ok(trip),
         Err(e) => {
             let problems: Vec<String> = e.problems().iter().map(ToString::to_string).collect();
             Err(if problems.is_empty() {

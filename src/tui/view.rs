@@ -8,6 +8,7 @@
 //! one pane at a time under a row of tabs.
 
 pub mod bars;
+pub mod dialogs;
 pub mod legs;
 pub mod map;
 pub mod overlay;

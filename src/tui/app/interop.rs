@@ -67,10 +67,11 @@ impl App {
                 let n = imp.added.len();
                 let unplaced = imp.unplaced.len();
                 self.set_trip(imp.trip);
-                self.show(Overlay::message(
-                    format!("Imported {}", path.display()),
-                    lines,
-                ));
+                let name = path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into_owned(),
+                );
+                self.show(Overlay::message(format!("Imported {name}"), lines));
                 if unplaced > 0 {
                     self.warn(format!(
                         "imported {n} event(s) from {}; {unplaced} have no place yet",
@@ -131,17 +132,14 @@ impl App {
             PickerPurpose::ExportIcs => {
                 let text = interop::export_ics_with(trip, &plan, None);
                 let n = text.matches("BEGIN:VEVENT").count();
-                (text, format!("the plan as a calendar ({n} entries)"))
+                (text, format!("calendar, {n} entries"))
             }
             PickerPurpose::ExportGeojson => {
                 let value = interop::export_geojson(trip, &plan);
                 let n = value["features"].as_array().map_or(0, Vec::len);
                 let text = serde_json::to_string_pretty(&value)
                     .map_err(|e| format!("cannot write the GeoJSON: {e}"))?;
-                (
-                    format!("{text}\n"),
-                    format!("the route as GeoJSON ({n} features)"),
-                )
+                (format!("{text}\n"), format!("GeoJSON, {n} features"))
             }
             _ => return Err("not an export".into()),
         };
@@ -150,10 +148,12 @@ impl App {
         let existed = path.exists();
         write_atomic(path, &text, true)
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        let mut msg = format!("exported {what} to {}", path.display());
-        if existed {
-            msg.push_str(" (the previous file is kept as .bak)");
-        }
+        let mut msg = format!("wrote {} ({what}", path.display());
+        msg.push_str(if existed {
+            "; the old one is kept as .bak)"
+        } else {
+            ")"
+        });
         if stale {
             msg.push_str("; note: the plan is for an earlier version of the trip (s re-plans)");
         }
@@ -172,15 +172,15 @@ impl App {
 /// What an import did and what the user must do, as message lines: nothing
 /// the calendar had is left unmentioned.
 fn import_report(imp: &Imported, path: &Path, home: &str) -> Vec<String> {
-    let mut lines = vec![format!(
-        "{} event(s) added from {} ({} replacing events of the same id), {} night(s); window {} – {}.",
+    let mut lines = vec![format!("From {}:", path.display())];
+    lines.push(format!(
+        "{} event(s) added ({} replacing events of the same id), {} night(s); window {} – {}.",
         imp.added.len(),
-        path.display(),
         imp.replaced.len(),
         imp.nights.len(),
         imp.window.0.format("%a %d %b %H:%M"),
         imp.window.1.format("%a %d %b %H:%M"),
-    )];
+    ));
     if !imp.unplaced.is_empty() {
         lines.push(format!(
             "{} event(s) have no GEO and no LOCATION naming a place: they are at \"{home}\" for now. Place each one (select it, e, and set where):",

@@ -3,7 +3,7 @@
 
 use super::{App, Overlay};
 use crate::tui::action::{Action, ResultsView};
-use crate::tui::view::overlay;
+use crate::tui::view::dialogs;
 
 impl App {
     /// Actions while an overlay is open; the overlay stays unless closed.
@@ -34,7 +34,7 @@ impl App {
                     Action::First => 0,
                     _ => scroll,
                 };
-                let scroll = scroll.min(overlay::message_max_scroll(&lines, self.size));
+                let scroll = scroll.min(dialogs::message_max_scroll(&lines, self.size));
                 self.overlay = Some(Overlay::Message {
                     title,
                     lines,

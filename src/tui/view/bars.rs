@@ -29,21 +29,46 @@ impl Widget for TopBar<'_> {
         let app = self.app;
         let bar = Style::new().bg(Color::Blue).fg(Color::White);
         buf.set_style(area, bar);
-        let file = app
+        let width = area.width as usize;
+        let full = app
             .path
             .as_ref()
             .map_or("(not saved)".to_string(), |p| p.display().to_string());
+        let short = app.path.as_ref().map_or(full.clone(), |p| {
+            p.file_name()
+                .map_or(full.clone(), |n| n.to_string_lossy().into_owned())
+        });
+        let modified = if app.dirty() { " ● modified" } else { "" };
+        // The message wins: when it does not fit, the file shows by its name
+        // only, then trip and file give way to it altogether.
+        let status_w = app
+            .status
+            .as_ref()
+            .map_or(0, |s| s.text.chars().count() + 3);
+        let variants = [
+            (format!("│ {} ", app.trip.name), format!("│ {full}")),
+            (format!("│ {} ", app.trip.name), format!("│ {short}")),
+            (String::new(), String::new()),
+        ];
+        let fits = |(n, f): &(String, String)| {
+            8 + n.chars().count() + f.chars().count() + modified.chars().count() + status_w <= width
+        };
+        let last = variants.len() - 1;
+        let (name, file) = variants
+            .iter()
+            .position(fits)
+            .map_or_else(|| variants[last].clone(), |i| variants[i].clone());
         let mut spans = vec![
             Span::styled(" evplan ", bar.add_modifier(Modifier::BOLD)),
-            Span::styled(format!("│ {} ", app.trip.name), bar),
-            Span::styled(format!("│ {file}"), bar),
+            Span::styled(name, bar),
+            Span::styled(file, bar),
         ];
         if app.dirty() {
-            spans.push(Span::styled(" ● modified", bar.fg(Color::Yellow)));
+            spans.push(Span::styled(modified, bar.fg(Color::Yellow)));
         }
         let used: usize = spans.iter().map(|s| s.content.chars().count()).sum();
         if let Some(st) = &app.status {
-            let room = (area.width as usize).saturating_sub(used + 4);
+            let room = width.saturating_sub(used + 4);
             let style = if st.error {
                 bar.bg(Color::Red).add_modifier(Modifier::BOLD)
             } else {

@@ -1,6 +1,6 @@
 //! Overlays: the help (generated from the keymap), forms with their inline
-//! messages, the file dialog, the quit dialog, message boxes and the
-//! "restore unsaved edits?" dialog.
+//! messages, the file dialog and the quit dialog; message boxes and the
+//! "restore unsaved edits?" dialog are in [`super::dialogs`].
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Margin, Rect};
@@ -8,8 +8,9 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, BorderType, Clear, Paragraph, Widget, Wrap};
 
+use super::dialogs::{render_message, render_recovery};
 use super::fit;
-use crate::tui::app::{App, Overlay, Picker, PickerPurpose, RecoveryOffer};
+use crate::tui::app::{App, Overlay, Picker, PickerPurpose};
 use crate::tui::forms::Form;
 use crate::tui::keymap::Context;
 
@@ -28,7 +29,8 @@ pub fn centered(area: Rect, w: u16, h: u16) -> Rect {
     }
 }
 
-fn popup(title: &str, area: Rect, buf: &mut Buffer) -> Rect {
+/// A bordered popup with a title over a cleared area; its inside.
+pub fn popup(title: &str, area: Rect, buf: &mut Buffer) -> Rect {
     Clear.render(area, buf);
     let block = Block::bordered()
         .border_type(BorderType::Double)
@@ -394,173 +396,4 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Option<(u16, u16)> {
             None
         }
     }
-}
-
-/// Word-wraps `text` to `width` columns; continuation lines keep the
-/// line's indent plus two spaces; a word longer than a line is cut.
-pub fn wrap(text: &str, width: usize) -> Vec<String> {
-    let width = width.max(8);
-    let indent: String = text.chars().take_while(|c| *c == ' ').collect();
-    let cont = format!("{indent}  ");
-    let mut out = Vec::new();
-    let mut line = indent.clone();
-    let mut fresh = true;
-    for word in text.split(' ').filter(|w| !w.is_empty()) {
-        let mut word: String = word.to_string();
-        loop {
-            let used = line.chars().count();
-            let need = word.chars().count() + usize::from(!fresh);
-            if used + need <= width {
-                if !fresh {
-                    line.push(' ');
-                }
-                line.push_str(&word);
-                fresh = false;
-                break;
-            }
-            if fresh {
-                // A word longer than the line: cut it.
-                let room = width.saturating_sub(used).max(1);
-                let head: String = word.chars().take(room).collect();
-                line.push_str(&head);
-                word = word.chars().skip(room).collect();
-                out.push(std::mem::replace(&mut line, cont.clone()));
-                if word.is_empty() {
-                    break;
-                }
-                continue;
-            }
-            out.push(std::mem::replace(&mut line, cont.clone()));
-            fresh = true;
-        }
-    }
-    if !fresh || out.is_empty() {
-        out.push(line);
-    }
-    out
-}
-
-/// A message box's popup and its text wrapped to it.
-fn message_layout(lines: &[String], area: Rect) -> (Rect, Vec<String>) {
-    let outer_w = 100u16.min(area.width.saturating_sub(2)).max(1);
-    let text_w = outer_w.saturating_sub(2) as usize;
-    let rows: Vec<String> = lines.iter().flat_map(|l| wrap(l, text_w)).collect();
-    let r = centered(area, 100, (rows.len() + 3).min(u16::MAX as usize) as u16);
-    (r, rows)
-}
-
-/// How far a message box on a `size` screen scrolls at most.
-pub fn message_max_scroll(lines: &[String], size: (u16, u16)) -> usize {
-    let (r, rows) = message_layout(lines, Rect::new(0, 0, size.0, size.1));
-    let body_h = r.height.saturating_sub(3) as usize;
-    rows.len().saturating_sub(body_h)
-}
-
-/// A message box; long ones scroll with ↑↓ (the last line says so).
-fn render_message(title: &str, lines: &[String], scroll: usize, area: Rect, buf: &mut Buffer) {
-    let (r, rows) = message_layout(lines, area);
-    let inner = popup(title, r, buf);
-    let body_h = inner.height.saturating_sub(1) as usize;
-    let max = rows.len().saturating_sub(body_h);
-    let first = scroll.min(max);
-    for (k, row) in rows.iter().skip(first).take(body_h).enumerate() {
-        Line::from(fit(row, inner.width as usize)).render(
-            Rect {
-                y: inner.y + k as u16,
-                height: 1,
-                ..inner
-            },
-            buf,
-        );
-    }
-    let more = if max > 0 {
-        format!(
-            "↑↓ scroll · lines {}–{} of {} · Enter or Esc closes",
-            first + 1,
-            (first + body_h).min(rows.len()),
-            rows.len()
-        )
-    } else {
-        "Enter or Esc closes".to_string()
-    };
-    if inner.height > 0 {
-        Line::styled(
-            fit(&more, inner.width as usize),
-            Style::new().fg(Color::Gray),
-        )
-        .render(
-            Rect {
-                y: inner.y + inner.height - 1,
-                height: 1,
-                ..inner
-            },
-            buf,
-        );
-    }
-}
-
-/// A time for the recovery dialog (`–` in the headless replay, where the clock varies).
-fn when(app: &App, t: Option<std::time::SystemTime>) -> String {
-    match t {
-        _ if app.opts.mask_timings => "–".into(),
-        Some(t) => chrono::DateTime::<chrono::Local>::from(t)
-            .format("%a %d %b %H:%M:%S")
-            .to_string(),
-        None => "?".into(),
-    }
-}
-
-/// "Restore unsaved edits?": what the recovery file holds and the three choices.
-fn render_recovery(app: &App, offer: &RecoveryOffer, area: Rect, buf: &mut Buffer) {
-    let trip = offer
-        .trip_path
-        .as_ref()
-        .map_or("a new trip (never saved)".to_string(), |p| {
-            p.display().to_string()
-        });
-    let mut text = vec![
-        Line::styled(
-            "The planner did not quit cleanly: there are unsaved edits of",
-            Style::new().add_modifier(Modifier::BOLD),
-        ),
-        Line::from(format!("  {trip}")),
-        Line::from(format!(
-            "recovery file written {} (the trip file: {}):",
-            when(app, offer.found.written),
-            if offer.trip_path.as_ref().is_some_and(|p| p.exists()) {
-                when(app, offer.trip_written)
-            } else {
-                "does not exist".into()
-            }
-        )),
-        Line::from(format!("  {}", offer.found.file.display())),
-        Line::from(format!(
-            "It has {} event(s) · {}",
-            offer.found.trip.events.len(),
-            offer.found.trip.name
-        )),
-    ];
-    text.extend(offer.changes.iter().map(|c| Line::from(format!("  • {c}"))));
-    if offer.more > 0 {
-        text.push(Line::styled(
-            format!("{} more recovery file(s) of this trip follow.", offer.more),
-            Style::new().fg(Color::Yellow),
-        ));
-    }
-    text.push(Line::from(""));
-    let keys: Vec<String> = app
-        .keymap
-        .hints(Context::Recovery)
-        .iter()
-        .map(|(k, a)| format!("{k} {}", a.label()))
-        .collect();
-    text.push(Line::styled(
-        keys.join(" · "),
-        Style::new().fg(Color::Yellow),
-    ));
-    let r = centered(area, 96, text.len() as u16 + 2);
-    let inner = popup("Restore unsaved edits?", r, buf);
-    Paragraph::new(text)
-        .wrap(Wrap { trim: false })
-        .render(inner, buf);
 }

@@ -310,3 +310,24 @@ fn a_recovery_offer_and_load_warnings_are_both_shown() {
     a.update(Action::RecoverKeep);
     assert!(matches!(&a.overlay, Some(Overlay::Message { title, .. }) if title == "second"));
 }
+
+#[test]
+fn edits_with_problems_are_recovered_too() {
+    let s = Setup::new();
+    let mut a = s.app();
+    let mut t = a.trip.clone();
+    // Two fixed events at once: an error the user has not fixed yet.
+    let first = t.events[0].clone();
+    let mut twin = first.clone();
+    twin.id = "twin".into();
+    t.events.insert(1, twin);
+    a.set_trip(t.clone());
+    a.sync_recovery();
+    assert!(a.error_count() > 0);
+    drop(a);
+    let mut b = s.app();
+    assert_eq!(offer(&b).found.trip, t);
+    b.update(Action::RecoverRestore);
+    assert_eq!(b.trip, t);
+    assert!(b.error_count() > 0, "still marked, for the user to fix");
+}
