@@ -618,91 +618,6 @@ fn infeasible_trips_name_the_events_and_the_constraint() {
     );
 }
 
-/// The benchmark of docs/benchmarks.md ("MIP"): generated trips of N events,
-/// ten seeds each, 15 s per trip, once warm-started from BFD (`--solver mip`)
-/// and once from 3 s of tabu search (12 s left for the MIP). Wall-time bound,
-/// so ignored by default:
-/// `cargo test --release --test mip benchmark -- --ignored --nocapture`
-/// (`MIP_BENCH_SIZES=5,10`, `MIP_BENCH_SEEDS=3` to run less).
-#[test]
-#[ignore]
-fn benchmark() {
-    use std::time::{Duration, Instant};
-    let env = |k: &str| std::env::var(k).ok();
-    let sizes: Vec<usize> = env("MIP_BENCH_SIZES")
-        .map(|s| s.split(',').filter_map(|v| v.trim().parse().ok()).collect())
-        .unwrap_or_else(|| vec![5, 10, 15, 20, 25, 30, 40]);
-    let seeds: u64 = env("MIP_BENCH_SEEDS")
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(10);
-    let (limit, tabu_s) = (15.0, 3.0);
-    println!(
-        "| N | warm start | proven optimal | median s (proven) | max s (proven) | median gap at limit | max gap | binaries | rows |"
-    );
-    println!("|---|---|---|---|---|---|---|---|---|");
-    for &n in &sizes {
-        for with_tabu in [false, true] {
-            let (mut times, mut gaps, mut proven, mut bins, mut rows) =
-                (vec![], vec![], 0, vec![], vec![]);
-            for seed in 0..seeds {
-                let trip = generate(&GenParams::new(n, 0, 9000 + 100 * n as u64 + seed));
-                let inst = prepare(&trip).expect("compiles");
-                let started = Instant::now();
-                let mut warm = bfd::bfd_route(&inst);
-                if with_tabu {
-                    let mut ctx = Context::new(
-                        StopRule::time(Duration::from_secs_f64(tabu_s)),
-                        1,
-                        &NoProgress,
-                    );
-                    warm = evplan::solve::tabu::Tabu::default()
-                        .improve(&inst, &mut ctx, warm)
-                        .route;
-                }
-                let left = Duration::from_secs_f64(limit).saturating_sub(started.elapsed());
-                let mut ctx = Context::new(StopRule::time(left), 1, &NoProgress);
-                let s = Mip { warm: Some(warm) }.solve(&inst, &mut ctx);
-                let t = started.elapsed().as_secs_f64();
-                let num = |k: &str| {
-                    stat(&s, k)
-                        .and_then(|v| v.parse::<f64>().ok())
-                        .unwrap_or(f64::NAN)
-                };
-                bins.push(num("binaries"));
-                rows.push(num("constraints"));
-                eprintln!("N={n} seed={seed} tabu={with_tabu} t={t:.2} {:?}", s.stats);
-                if s.optimal {
-                    proven += 1;
-                    times.push(t);
-                } else {
-                    gaps.push(100.0 * num("gap"));
-                }
-            }
-            let med = |v: &mut Vec<f64>, unit: &str| {
-                v.sort_by(f64::total_cmp);
-                v.get(v.len() / 2)
-                    .map_or("–".to_string(), |x| format!("{x:.2}{unit}"))
-            };
-            let max = |v: &[f64], unit: &str| {
-                v.iter()
-                    .copied()
-                    .reduce(f64::max)
-                    .map_or("–".to_string(), |x| format!("{x:.2}{unit}"))
-            };
-            println!(
-                "| {n} | {} | {proven}/{seeds} | {} | {} | {} | {} | {} | {} |",
-                if with_tabu { "tabu 3 s" } else { "BFD" },
-                med(&mut times.clone(), ""),
-                max(&times, ""),
-                med(&mut gaps.clone(), " %"),
-                max(&gaps, " %"),
-                med(&mut bins, ""),
-                med(&mut rows, "")
-            );
-        }
-    }
-}
-
 #[test]
 fn changing_the_thread_count_between_solves_works() {
     // HiGHS fixes its scheduler per thread at the first solve (NOTES-crates.md §4);
@@ -728,5 +643,39 @@ fn changing_the_thread_count_between_solves_works() {
     assert!(
         objectives.windows(2).all(|w| close(w[0], w[1], 1e-6)),
         "{objectives:?}"
+    );
+}
+
+#[test]
+fn raw_highs_options_are_applied_and_a_bad_one_is_reported() {
+    let trip = generate(&GenParams::new(6, 1, 5));
+    let inst = prepare(&trip).expect("compiles");
+    let ctx = Context::new(StopRule::default(), 1, &NoProgress);
+    let warm = bfd::bfd_route(&inst);
+    let with = |highs: &[(&str, &str)]| {
+        let opts = MipOptions {
+            highs: highs
+                .iter()
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect(),
+            ..MipOptions::default()
+        };
+        solve_exact(&inst, Some(&warm), &opts, &ctx)
+    };
+    let plain = with(&[]);
+    assert_eq!(plain.status, MipStatus::Optimal, "{:?}", plain.diagnostics);
+    let tuned = with(&[("mip_heuristic_run_rins", "false"), ("presolve", "off")]);
+    assert_eq!(tuned.status, MipStatus::Optimal, "{:?}", tuned.diagnostics);
+    assert!(tuned.diagnostics.is_empty(), "{:?}", tuned.diagnostics);
+    let (a, b) = (plain.cost.expect("plan"), tuned.cost.expect("plan"));
+    assert!(close(a.objective, b.objective, 1e-6), "{a:?} vs {b:?}");
+    let bad = with(&[("no_such_option", "1")]);
+    assert_eq!(bad.status, MipStatus::Optimal);
+    assert!(
+        bad.diagnostics
+            .iter()
+            .any(|d| d.contains("HiGHS option no_such_option=1")),
+        "{:?}",
+        bad.diagnostics
     );
 }

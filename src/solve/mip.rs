@@ -57,6 +57,10 @@ pub struct MipOptions {
     pub rel_gap: f64,
     /// HiGHS's random seed.
     pub seed: u64,
+    /// Raw HiGHS options (name, value as text), set after the others; a
+    /// value that parses as a whole number, a number or `true`/`false` is
+    /// passed as one. For experiments (`benches/mip.rs --highs k=v`).
+    pub highs: Vec<(String, String)>,
 }
 
 impl Default for MipOptions {
@@ -67,6 +71,7 @@ impl Default for MipOptions {
             threads: 1,
             rel_gap: 1e-6,
             seed: 0,
+            highs: Vec::new(),
         }
     }
 }

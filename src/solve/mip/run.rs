@@ -123,6 +123,11 @@ pub(crate) fn run(
         }
     };
     set_options(&mut hm, opts, left);
+    for (k, v) in &opts.highs {
+        if let Err(e) = set_raw(&mut hm, k, v) {
+            out.diagnostics.push(e);
+        }
+    }
     if let Some(x) = &start_point {
         if hm.try_set_solution(Some(x), None, None, None).is_err() {
             out.warm_start = WarmStart::Rejected("HiGHS refused it".into());
@@ -327,4 +332,18 @@ fn set_options(hm: &mut highs::Model, opts: &MipOptions, left: Option<Duration>)
     hm.set_option("random_seed", (opts.seed % (i32::MAX as u64)) as i32);
     hm.set_option("mip_rel_gap", opts.rel_gap.max(0.0));
     hm.set_option("mip_abs_gap", ABS_GAP);
+}
+
+/// One raw HiGHS option, typed by what its text parses as.
+fn set_raw(hm: &mut highs::Model, k: &str, v: &str) -> Result<(), String> {
+    let set = if let Ok(i) = v.parse::<i32>() {
+        hm.try_set_option(k, i)
+    } else if let Ok(f) = v.parse::<f64>() {
+        hm.try_set_option(k, f)
+    } else if let Ok(b) = v.parse::<bool>() {
+        hm.try_set_option(k, b)
+    } else {
+        hm.try_set_option(k, v)
+    };
+    set.map_err(|e| format!("HiGHS option {k}={v}: {e:?}"))
 }
