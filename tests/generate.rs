@@ -367,6 +367,33 @@ fn generated_trips_validate_without_errors() {
     }
 }
 
+/// The largest trips the validator accepts (2,000 events) stay under its
+/// location limit too: the extra stations give way, the required ones stay.
+#[test]
+fn the_largest_trips_validate_within_the_location_limit() {
+    use evplan::model::validate::{MAX_EVENTS, MAX_LOCATIONS, validate};
+    for seed in 1..=3 {
+        let g = generate_detailed(&GenParams::new(MAX_EVENTS, 0, seed));
+        let t = &g.trip;
+        let errors: Vec<_> = validate(t).into_iter().filter(|i| i.is_error()).collect();
+        assert!(errors.is_empty(), "{}: {errors:#?}", t.name);
+        let sites: usize = t
+            .events
+            .iter()
+            .map(|e| match e.location() {
+                Location::Candidates(cs) => cs.len(),
+                Location::Site(_) => 1,
+            })
+            .sum();
+        let count = t.places.len() + sites + t.stations.len();
+        assert!(count <= MAX_LOCATIONS, "{}: {count} locations", t.name);
+        // The stations the reference charges at are all still there.
+        if let Err(e) = sim::check_reference(&g) {
+            panic!("{}: {e}", t.name);
+        }
+    }
+}
+
 #[test]
 fn generated_trips_survive_a_toml_round_trip() {
     for (_, g) in ensemble().into_iter().step_by(3) {

@@ -12,10 +12,19 @@
 //! plan is feasible; if that fails too, the whole insertion is run again
 //! with the tightest windows first. A feasible BFD plan is returned
 //! untouched.
+//!
+//! Every candidate position is judged by the exact incremental evaluation
+//! of [`fast`] (the forward pass resumed just before the change and stopped
+//! where the clock agrees again), and charging is re-planned with its copy of
+//! the greedy planner, so BFD is about O(n² · stops per day) rather than
+//! O(n³) and plans 2,000 events in seconds (docs/benchmarks.md, "Scale").
+
+pub mod fast;
 
 use super::{Context, ProgressEvent, Solution, Solver};
-use crate::eval::{Cost, Stop, Visit, evaluate, plan_charging};
+use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::{Instance, Kind};
+use fast::{Cache, plan_charging};
 
 /// The BFD solver.
 #[derive(Debug, Default, Clone, Copy)]
@@ -54,6 +63,10 @@ impl Solver for Bfd {
 /// At most this many relocate sweeps repair an infeasible BFD plan.
 pub const REPAIR_SWEEPS: usize = 20;
 
+/// Two penalised costs of insertions closer than this (relative) are
+/// compared by `evaluate`.
+const TIE_REL: f64 = 1e-9;
+
 /// Inserts `ev` at the best position and candidate of `route` (charge flags
 /// of the other stops kept, none at the new stop); returns the cost.
 pub fn best_insertion(inst: &Instance, route: &mut Vec<Stop>, ev: usize) -> Cost {
@@ -62,28 +75,70 @@ pub fn best_insertion(inst: &Instance, route: &mut Vec<Stop>, ev: usize) -> Cost
 
 /// [`best_insertion`], also returning the position used.
 pub fn best_insertion_at(inst: &Instance, route: &mut Vec<Stop>, ev: usize) -> (Cost, usize) {
-    let mut best: Option<(f64, usize, usize)> = None;
-    for &loc in &inst.events[ev].cands {
-        route.insert(0, Stop::new(ev, loc));
-        for pos in 0..route.len() {
-            if pos > 0 {
-                route.swap(pos - 1, pos);
-            }
-            let c = evaluate(inst, route).penalised();
-            if best.is_none_or(|(b, _, _)| c < b) {
-                best = Some((c, pos, loc));
-            }
-        }
-        route.pop();
-    }
-    let (_, pos, loc) = best.unwrap_or((0.0, route.len(), inst.events[ev].cands[0]));
-    route.insert(pos, Stop::new(ev, loc));
+    let cache = Cache::new(inst, route);
+    let pos = insert_best(inst, route, &cache, ev);
     (evaluate(inst, route), pos)
 }
 
+/// The penalised cost of `route` with `s` inserted at `pos`, by `evaluate`.
+fn exact_with(inst: &Instance, route: &mut Vec<Stop>, pos: usize, s: Stop) -> f64 {
+    route.insert(pos, s);
+    let c = evaluate(inst, route).penalised();
+    route.remove(pos);
+    c
+}
+
+/// Inserts `ev` at the position and candidate of least penalised cost (the
+/// first one on ties), judged with `cache` (built for `route`); returns the
+/// position.
+fn insert_best(inst: &Instance, route: &mut Vec<Stop>, cache: &Cache, ev: usize) -> usize {
+    // (penalised cost, exact?, position, stop)
+    let mut best: Option<(f64, bool, usize, Stop)> = None;
+    let floor = fast::objective_floor(inst);
+    for &loc in &inst.events[ev].cands {
+        let s = Stop::new(ev, loc);
+        for pos in 0..=route.len() {
+            if let Some((b, ..)) = best {
+                // Later positions only start later: none can win once this one cannot.
+                if cache.insertion_floor(inst, pos, ev, floor) > b + TIE_REL * b.abs().max(1.0) {
+                    break;
+                }
+            }
+            let c = cache.eval_with(inst, route, pos, &[s], pos).penalised();
+            let Some((b, exact, bpos, bs)) = best else {
+                best = Some((c, false, pos, s));
+                continue;
+            };
+            let band = TIE_REL * b.abs().max(1.0);
+            if c < b - band {
+                best = Some((c, false, pos, s));
+            } else if c < b + band {
+                // Too close to tell by the incremental sums: as `evaluate` says.
+                let b = if exact {
+                    b
+                } else {
+                    exact_with(inst, route, bpos, bs)
+                };
+                let c = exact_with(inst, route, pos, s);
+                best = Some(if c < b {
+                    (c, true, pos, s)
+                } else {
+                    (b, true, bpos, bs)
+                });
+            }
+        }
+    }
+    let (pos, s) = best.map_or(
+        (route.len(), Stop::new(ev, inst.events[ev].cands[0])),
+        |b| (b.2, b.3),
+    );
+    route.insert(pos, s);
+    pos
+}
+
 /// The relocate descent that repairs an infeasible plan (see the module docs).
-fn repair(inst: &Instance, route: &mut Vec<Stop>, scratch: &mut Vec<Visit>) {
-    let mut cost = plan_charging(inst, route, scratch);
+fn repair(inst: &Instance, route: &mut Vec<Stop>, cache: &mut Cache) {
+    let mut cost = plan_charging(inst, route, cache);
     for _ in 0..REPAIR_SWEEPS {
         if cost.feasible() {
             return;
@@ -94,15 +149,16 @@ fn repair(inst: &Instance, route: &mut Vec<Stop>, scratch: &mut Vec<Visit>) {
                 continue;
             };
             let kept = route.remove(i);
-            let (_, pos) = best_insertion_at(inst, route, ev);
-            let next = plan_charging(inst, route, scratch);
+            cache.build(inst, route);
+            let pos = insert_best(inst, route, cache, ev);
+            let next = plan_charging(inst, route, cache);
             if next.penalised() < cost.penalised() - 1e-9 {
                 cost = next;
                 improved = true;
             } else {
                 route.remove(pos);
                 route.insert(i, kept);
-                cost = plan_charging(inst, route, scratch);
+                cost = plan_charging(inst, route, cache);
             }
         }
         if !improved {
@@ -141,14 +197,22 @@ pub fn bfd_route(inst: &Instance) -> Vec<Stop> {
 /// best position; repaired when infeasible.
 fn insert_all(inst: &Instance, flexible: &[usize]) -> Vec<Stop> {
     let mut route: Vec<Stop> = Vec::with_capacity(inst.n());
-    let mut scratch: Vec<Visit> = Vec::with_capacity(inst.n() + 1);
+    let mut cache = Cache::default();
     // The skeleton, each event at its best candidate given what came before.
     for &i in &inst.skeleton {
+        if inst.events[i].cands.len() > 1 {
+            cache.build(inst, &route);
+        }
         let mut best: Option<(f64, usize)> = None;
         for &loc in &inst.events[i].cands {
-            route.push(Stop::new(i, loc));
-            let c = evaluate(inst, &route).penalised();
-            route.pop();
+            let s = Stop::new(i, loc);
+            // Appending: the incremental pass is the forward pass itself.
+            let c = if inst.events[i].cands.len() > 1 {
+                let n = route.len();
+                cache.eval_with(inst, &route, n, &[s], n).penalised()
+            } else {
+                0.0
+            };
             if best.is_none_or(|(b, _)| c < b) {
                 best = Some((c, loc));
             }
@@ -157,13 +221,13 @@ fn insert_all(inst: &Instance, flexible: &[usize]) -> Vec<Stop> {
             route.push(Stop::new(i, loc));
         }
     }
-    plan_charging(inst, &mut route, &mut scratch);
+    plan_charging(inst, &mut route, &mut cache);
     for &ev in flexible {
-        best_insertion(inst, &mut route, ev);
-        plan_charging(inst, &mut route, &mut scratch);
+        insert_best(inst, &mut route, &cache, ev);
+        plan_charging(inst, &mut route, &mut cache);
     }
-    if !evaluate(inst, &route).feasible() {
-        repair(inst, &mut route, &mut scratch);
+    if !cache.cost.feasible() {
+        repair(inst, &mut route, &mut cache);
     }
     route
 }

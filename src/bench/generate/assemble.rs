@@ -11,6 +11,7 @@ use super::spec::{self, Spec, SpecKind, SpecSite};
 use super::stations::{self, Loc, Required};
 use super::vehicle::{self, EnergyStop};
 use super::{City, GenParams, Generated, ReferenceStop};
+use crate::model::validate::MAX_LOCATIONS;
 use crate::model::{
     Candidate, Charger, End, Event, EventKind, Location, Place, Preferences, Site, Start, Trip,
 };
@@ -174,7 +175,17 @@ pub(super) fn build(
         }
     }
     let target = ((m as f64) * rng.random_range(0.5..=1.5)).round() as usize;
-    let target = target.max(required.len()).max(1);
+    // Never more locations than the validator accepts (MAX_LOCATIONS): on
+    // the largest trips the extra stations give way. The draw above is kept,
+    // so every smaller trip is unchanged.
+    let used = 1
+        + usize::from(office.is_some())
+        + nights_count
+        + specs.iter().map(|s| s.sites.len()).sum::<usize>();
+    let target = target
+        .min(MAX_LOCATIONS.saturating_sub(used))
+        .max(required.len())
+        .max(1);
     let (trip_stations, station_origins) =
         stations::place(rng, data, &locs, &required, target, &vehicle.plugs);
 

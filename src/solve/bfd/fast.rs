@@ -1,0 +1,484 @@
+//! Exact incremental evaluation for BFD, so that it stays fast on the
+//! longest trips the validator accepts (2,000 events; docs/benchmarks.md,
+//! "Scale").
+//!
+//! A [`Cache`] holds the forward pass of `eval::evaluate` for one route:
+//! the state after every stop, the legs, and for every position the range
+//! summary of the rest of the route ([`Seg`], `eval::segment`). A changed
+//! route (one stop inserted, removed or its charge flag flipped) is then
+//! judged by resuming the forward pass just before the change and walking
+//! only until the clock agrees again with the cached route — at the latest
+//! at the next fixed event or night, whose times are fixed. From there on
+//! every time, wait and lateness is the cached one, so the rest is the cached
+//! totals, and the range (which may still differ) goes through the summary of
+//! the rest, which is exact because every later charging stop keeps its
+//! plugged time. The result equals `evaluate` up to the rounding of sums;
+//! decisions whose two sides are that close are confirmed with `evaluate`.
+//!
+//! [`plan_charging`] is `eval::plan_charging` on top of the cache: the same
+//! rules in the same order (a unit test checks they agree).
+
+use crate::eval::{Clamp, Cost, KM_EPS, Seg, Stop, Summary, evaluate, objective};
+use crate::instance::{Instance, Kind, Secs};
+
+/// An extra charging stop must be able to add this share of the capacity
+/// (DESIGN §6; the same value as `eval::plan_charging` uses).
+const MIN_EXTRA_SHARE: f64 = 0.10;
+
+/// Two penalised costs closer than this (relative) are compared exactly.
+const CONFIRM_REL: f64 = 1e-9;
+
+/// The forward pass after one stop, with the totals so far.
+#[derive(Debug, Clone, Copy, Default)]
+struct State {
+    t: Secs,
+    k: f64,
+    loc: usize,
+    reference: Secs,
+    last_fixed: i32,
+    last_sep: i32,
+    km: f64,
+    late: i64,
+    short: f64,
+    day_s: i64,
+    charges: u32,
+    breaks: u32,
+}
+
+/// What the charging planner needs to know of one stop's schedule.
+#[derive(Debug, Clone, Copy, Default)]
+struct Seen {
+    arrive: Secs,
+    depart: Secs,
+    range_km: f64,
+    short_km: f64,
+}
+
+/// The cached forward pass of one route (see the module docs).
+#[derive(Debug, Clone, Default)]
+pub struct Cache {
+    /// `states[0]`: before the first stop; `states[i + 1]`: after stop i.
+    states: Vec<State>,
+    /// Per stop, then the end.
+    seen: Vec<Seen>,
+    /// Leg into stop i (i = n: into the end), km and seconds.
+    legs: Vec<(f64, Secs)>,
+    /// `segs[i]`: −k on arrival at stop i (i = n: the end) ↦ −k at the end, with the shortfall.
+    segs: Vec<Seg<f64>>,
+    /// The route's cost, equal to `evaluate`.
+    pub cost: Cost,
+}
+
+/// The initial state: at the start, second 0, range k0.
+fn start(inst: &Instance) -> State {
+    State {
+        t: 0,
+        k: inst.k0,
+        loc: inst.start_loc,
+        reference: 0,
+        last_fixed: -1,
+        last_sep: -1,
+        ..State::default()
+    }
+}
+
+/// One stop of the forward pass of docs/model.md (as `eval::evaluate`).
+#[inline(always)]
+fn step(inst: &Instance, st: &State, s: &Stop, leg: (f64, Secs)) -> (State, Seen) {
+    let (leg_km, leg_s) = leg;
+    let loc = s.loc as usize;
+    let w = &inst.windows[s.ev as usize];
+    let mut n = *st;
+    let a = st.t + leg_s;
+    n.km += leg_km;
+    let mut k = st.k - leg_km * inst.factor;
+    let range_km = k;
+    let mut short = 0.0;
+    if k < inst.kmin - KM_EPS {
+        short = inst.kmin - k;
+        n.short += short;
+        k = inst.kmin;
+    }
+    let rate = inst.rate[loc];
+    let charging = s.charge && rate > 0.0;
+    if s.charge && !charging {
+        n.breaks += 1;
+    }
+    let walk = if charging { inst.walk_s[loc] } else { 0 };
+    let sep = w.kind == Kind::Separator;
+    let close = if sep {
+        w.close.min(w.depart - w.dur - walk)
+    } else {
+        w.close
+    };
+    let mut b = (a + walk).max(w.open);
+    let late = (b - close).max(0);
+    if late > 0 {
+        n.late += late;
+        b = close;
+    }
+    let g = if sep { w.depart } else { b + w.dur + walk };
+    let gain = if charging {
+        (inst.kmax - k).min(rate * (g - a) as f64).max(0.0)
+    } else {
+        0.0
+    };
+    if charging {
+        n.charges += 1;
+    }
+    if w.fixed_rank >= 0 {
+        if w.fixed_rank < n.last_fixed {
+            n.breaks += 1;
+        }
+        n.last_fixed = w.fixed_rank;
+    }
+    if w.sep_rank >= 0 {
+        if w.sep_rank < n.last_sep {
+            n.breaks += 1;
+        }
+        n.last_sep = w.sep_rank;
+        n.day_s += a - n.reference;
+        n.reference = w.depart;
+    }
+    n.k = k + gain;
+    n.t = g;
+    n.loc = loc;
+    let seen = Seen {
+        arrive: a,
+        depart: g,
+        range_km,
+        short_km: short,
+    };
+    (n, seen)
+}
+
+/// The drive to the end and the cost of the whole route.
+fn finish(inst: &Instance, st: &State, leg: (f64, Secs)) -> (Cost, Seen) {
+    let (leg_km, leg_s) = leg;
+    let a = st.t + leg_s;
+    let distance_km = st.km + leg_km;
+    let mut k = st.k - leg_km * inst.factor;
+    let range_km = k;
+    let mut short = 0.0;
+    if k < inst.kmin - KM_EPS {
+        short = inst.kmin - k;
+        k = inst.kmin;
+    }
+    let late = (a - inst.end_latest).max(0);
+    let day_s = st.day_s + (a.min(inst.end_latest) - st.reference);
+    let mut c = Cost {
+        distance_km,
+        day_s,
+        end_range_km: k,
+        charges: st.charges,
+        late_s: st.late + late,
+        short_km: st.short + short,
+        breaks: st.breaks,
+        objective: 0.0,
+    };
+    c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
+    let seen = Seen {
+        arrive: a,
+        depart: a,
+        range_km,
+        short_km: short,
+    };
+    (c, seen)
+}
+
+/// The leg between two locations.
+#[inline]
+fn leg(inst: &Instance, from: usize, to: usize) -> (f64, Secs) {
+    (inst.matrix.km(from, to), inst.matrix.secs(from, to))
+}
+
+impl Cache {
+    /// The cache of `route`.
+    pub fn new(inst: &Instance, route: &[Stop]) -> Cache {
+        let mut c = Cache::default();
+        c.build(inst, route);
+        c
+    }
+
+    /// Rebuilds the cache for `route` (O(n)).
+    pub fn build(&mut self, inst: &Instance, route: &[Stop]) {
+        self.legs.clear();
+        let mut prev = inst.start_loc;
+        for s in route {
+            self.legs.push(leg(inst, prev, s.loc as usize));
+            prev = s.loc as usize;
+        }
+        self.legs.push(leg(inst, prev, inst.end_loc));
+        self.rebuild(inst, route);
+    }
+
+    /// Recomputes everything but the legs (the order is unchanged, only
+    /// charge flags changed).
+    fn rebuild(&mut self, inst: &Instance, route: &[Stop]) {
+        let n = route.len();
+        self.states.clear();
+        self.seen.clear();
+        self.states.push(start(inst));
+        self.seen.resize(n + 1, Seen::default());
+        self.states.resize(n + 1, State::default());
+        self.segs.clear();
+        self.segs.resize(n + 1, Summary::end(inst).range);
+        self.refresh(inst, route, 0, true);
+    }
+
+    /// Recomputes the cache after the charge flag of stop `j` changed: the
+    /// states from `j` on, and the range summaries up to the last stop whose
+    /// times changed (later ones depend only on unchanged times and flags).
+    fn refresh(&mut self, inst: &Instance, route: &[Stop], j: usize, all: bool) {
+        let n = route.len();
+        let mut st = self.states[j];
+        let mut last_changed = j;
+        for (i, s) in route.iter().enumerate().skip(j) {
+            let (next, seen) = step(inst, &st, s, self.legs[i]);
+            let old = &self.seen[i];
+            if all || old.arrive != seen.arrive || old.depart != seen.depart {
+                last_changed = i;
+            }
+            st = next;
+            self.states[i + 1] = st;
+            self.seen[i] = seen;
+        }
+        let (cost, seen) = finish(inst, &st, self.legs[n]);
+        self.seen[n] = seen;
+        self.cost = cost;
+        let upto = if all { n } else { last_changed + 1 };
+        for i in (0..upto.min(n)).rev() {
+            let here = self.range_seg(inst, &route[i], &self.seen[i]);
+            self.segs[i] = here.then(self.legs[i + 1].0 * inst.factor, &self.segs[i + 1]);
+        }
+    }
+
+    /// The range map of one stop as `Summary::stop` makes it, with the gain
+    /// its cached schedule allows.
+    #[inline]
+    fn range_seg(&self, inst: &Instance, s: &Stop, v: &Seen) -> Seg<f64> {
+        let loc = s.loc as usize;
+        let g = if s.charge && inst.can_charge(loc) {
+            (inst.rate[loc] * (v.depart - v.arrive) as f64).max(0.0)
+        } else {
+            0.0
+        };
+        let (kmin, kmax) = (inst.kmin, inst.kmax);
+        let f = if kmax - g >= kmin {
+            Clamp {
+                lo: g - kmax,
+                hi: -kmin,
+                d: -g,
+            }
+        } else {
+            Clamp {
+                lo: -kmin,
+                hi: -kmin,
+                d: kmin - kmax,
+            }
+        };
+        Seg { f, pen: 0.0 }
+    }
+
+    /// The cost of `route[..p] ++ head ++ route[resume..]`, where `route` is
+    /// the route this cache was built for (charge flags of `route[resume..]`
+    /// as built). Equal to `evaluate` of that route up to rounding.
+    pub fn eval_with(
+        &self,
+        inst: &Instance,
+        route: &[Stop],
+        p: usize,
+        head: &[Stop],
+        resume: usize,
+    ) -> Cost {
+        let mut st = self.states[p];
+        for s in head {
+            st = step(inst, &st, s, leg(inst, st.loc, s.loc as usize)).0;
+        }
+        for (j, s) in route.iter().enumerate().skip(resume) {
+            let l = if j == resume {
+                leg(inst, st.loc, s.loc as usize)
+            } else {
+                self.legs[j]
+            };
+            st = step(inst, &st, s, l).0;
+            let o = &self.states[j + 1];
+            if st.t == o.t
+                && st.reference == o.reference
+                && st.last_fixed == o.last_fixed
+                && st.last_sep == o.last_sep
+            {
+                return self.join(inst, &st, j + 1);
+            }
+        }
+        finish(inst, &st, leg(inst, st.loc, inst.end_loc)).0
+    }
+
+    /// A lower bound on the penalised cost of any route that keeps
+    /// `route[..p]` and visits `ev` next: the penalties already incurred,
+    /// the lateness of `ev` even if it were reached at once, and `floor`
+    /// for the objective ([`objective_floor`]). Never decreases with `p`.
+    pub fn insertion_floor(&self, inst: &Instance, p: usize, ev: usize, floor: f64) -> f64 {
+        let st = &self.states[p];
+        let w = &inst.windows[ev];
+        let late = st.late + (st.t.max(w.open) - w.close).max(0);
+        floor
+            + crate::eval::PENALTY_PER_LATE_MIN * late as f64 / 60.0
+            + crate::eval::PENALTY_PER_SHORT_KM * st.short
+            + crate::eval::PENALTY_PER_BREAK * f64::from(st.breaks)
+    }
+
+    /// The cost when the state `st` after stop i − 1 agrees in time with
+    /// the cached one: the cached totals of the rest, the range through the
+    /// summary of the rest.
+    fn join(&self, inst: &Instance, st: &State, i: usize) -> Cost {
+        let o = &self.states[i];
+        let tot = &self.cost;
+        let x = -st.k + self.legs[i].0 * inst.factor;
+        let seg = &self.segs[i];
+        let mut c = Cost {
+            distance_km: st.km + (tot.distance_km - o.km),
+            day_s: st.day_s + (tot.day_s - o.day_s),
+            end_range_km: -seg.f.at(x),
+            charges: st.charges + (tot.charges - o.charges),
+            late_s: st.late + (tot.late_s - o.late),
+            short_km: st.short + seg.penalty(x),
+            breaks: st.breaks + (tot.breaks - o.breaks),
+            objective: 0.0,
+        };
+        c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
+        c
+    }
+}
+
+/// A lower bound on f of any route: every term is at least 0 except the
+/// day time, whose last day can close before its reference start when the
+/// end deadline lies before a night's departure.
+pub fn objective_floor(inst: &Instance) -> f64 {
+    let earliest_close = inst
+        .windows
+        .iter()
+        .filter(|w| w.kind == Kind::Separator)
+        .map(|w| inst.end_latest - w.depart)
+        .min()
+        .unwrap_or(0)
+        .min(0);
+    inst.weights.time * (earliest_close as f64 / 60.0) / inst.norm.day_minutes
+}
+
+/// `approx` when it is clearly apart from `other`, else `exact()`.
+fn settle(approx: Cost, other: f64, exact: impl FnOnce() -> Cost) -> Cost {
+    if (approx.penalised() - other).abs() <= CONFIRM_REL * other.abs().max(1.0) {
+        exact()
+    } else {
+        approx
+    }
+}
+
+/// Range a stop could gain and the seconds it costs (as `eval::plan_charging`).
+fn estimate(inst: &Instance, s: &Stop, v: &Seen) -> (f64, f64) {
+    let l = s.loc as usize;
+    let walk = inst.walk_s[l];
+    let plugged = (v.depart - v.arrive + 2 * walk) as f64;
+    let gain = (inst.kmax - v.range_km.max(inst.kmin))
+        .min(inst.rate[l] * plugged)
+        .max(0.0);
+    (gain, (2 * walk + 60) as f64)
+}
+
+/// Flips the charge flag of stop `j` and returns the cost of the result.
+fn flip(inst: &Instance, route: &mut [Stop], cache: &Cache, j: usize, other: f64) -> Cost {
+    route[j].charge = !route[j].charge;
+    let approx = cache.eval_with(inst, route, j, &route[j..=j], j + 1);
+    settle(approx, other, || evaluate(inst, route))
+}
+
+/// The greedy charging planner of DESIGN §6, exactly as
+/// `eval::plan_charging`, but judging each flag by the cache. Leaves
+/// `cache` built for the planned route and returns its cost.
+pub fn plan_charging(inst: &Instance, route: &mut [Stop], cache: &mut Cache) -> Cost {
+    for s in route.iter_mut() {
+        s.charge = false;
+    }
+    cache.build(inst, route);
+    let mut cost = cache.cost;
+    let n = route.len();
+    let mut tried = vec![false; n];
+    // A flag set at j changes nothing before j, and j is before the first
+    // shortfall: the search for the next one starts at j.
+    let mut scan_from = 0;
+
+    while cost.short_km > KM_EPS {
+        let first_short = scan_from
+            + cache.seen[scan_from..]
+                .iter()
+                .position(|v| v.short_km > KM_EPS)
+                .unwrap_or(n - scan_from);
+        let mut best: Option<(usize, f64)> = None;
+        for j in 0..first_short.min(n) {
+            let s = &route[j];
+            if s.charge || tried[j] || !inst.can_charge(s.loc as usize) {
+                continue;
+            }
+            let (gain, lost) = estimate(inst, s, &cache.seen[j]);
+            let ratio = gain / lost;
+            if gain > KM_EPS && best.is_none_or(|(_, r)| ratio > r) {
+                best = Some((j, ratio));
+            }
+        }
+        let Some((j, _)) = best else { break };
+        tried[j] = true;
+        let next = flip(inst, route, cache, j, cost.penalised());
+        // The shortfall test is confirmed exactly too when it is close.
+        let next = if (next.short_km - (cost.short_km - KM_EPS)).abs() <= 1e-6 {
+            evaluate(inst, route)
+        } else {
+            next
+        };
+        if next.short_km < cost.short_km - KM_EPS && next.penalised() < cost.penalised() {
+            cache.refresh(inst, route, j, false);
+            cost = cache.cost;
+            scan_from = j;
+        } else {
+            route[j].charge = false;
+        }
+    }
+
+    if inst.weights.charge > 0.0 {
+        let mut ranked: Vec<(usize, f64)> = route
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| !s.charge && inst.can_charge(s.loc as usize))
+            .filter_map(|(j, s)| {
+                let (gain, lost) = estimate(inst, s, &cache.seen[j]);
+                (gain >= MIN_EXTRA_SHARE * inst.kmax).then_some((j, gain / lost))
+            })
+            .collect();
+        ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        for (j, _) in ranked {
+            let next = flip(inst, route, cache, j, cost.penalised() - 1e-12);
+            if next.penalised() < cost.penalised() - 1e-12 {
+                cache.refresh(inst, route, j, false);
+                cost = cache.cost;
+            } else {
+                route[j].charge = false;
+            }
+        }
+    }
+
+    for j in 0..n {
+        if route[j].charge {
+            let next = flip(inst, route, cache, j, cost.penalised());
+            if next.penalised() <= cost.penalised() {
+                cache.refresh(inst, route, j, false);
+                cost = cache.cost;
+            } else {
+                route[j].charge = true;
+            }
+        }
+    }
+    cost
+}
+
+#[cfg(test)]
+mod tests;
