@@ -1,6 +1,7 @@
 //! Mouse: a click focuses the pane under it and selects what it hits (an
 //! event, a slider value, a results tab, a form field, a file); the wheel
-//! scrolls. Hit-testing uses the same layout functions the views draw with.
+//! scrolls (lists, the help and message boxes). Hit-testing uses the same
+//! layout functions the views draw with.
 
 use ratatui::layout::Rect;
 
@@ -103,6 +104,23 @@ impl App {
                     p.input = Default::default();
                 }
                 Overlay::Picker(p)
+            }
+            Overlay::Message {
+                title,
+                lines,
+                scroll,
+            } => {
+                let max = crate::tui::view::dialogs::message_max_scroll(&lines, self.size);
+                let scroll = match wheel {
+                    -1 => scroll.saturating_sub(3),
+                    1 => (scroll + 3).min(max),
+                    _ => scroll,
+                };
+                Overlay::Message {
+                    title,
+                    lines,
+                    scroll,
+                }
             }
             other => other,
         }

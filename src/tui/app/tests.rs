@@ -266,3 +266,25 @@ fn every_screen_draws_at_every_size_without_panicking() {
         term.draw(|f| crate::tui::view::draw(f, &a)).expect("draws");
     }
 }
+
+#[test]
+fn long_messages_scroll_within_their_text() {
+    let mut a = app();
+    a.update(Action::Resize(80, 16));
+    let lines: Vec<String> = (0..40).map(|i| format!("line {i}")).collect();
+    let max = crate::tui::view::dialogs::message_max_scroll(&lines, (80, 16));
+    assert_eq!(
+        max,
+        40 - (14 - 3),
+        "14 rows of popup: border, text, the keys line"
+    );
+    a.overlay = Some(Overlay::message("m", lines));
+    for _ in 0..100 {
+        a.update(Action::Down);
+    }
+    assert!(matches!(a.overlay, Some(Overlay::Message { scroll, .. }) if scroll == max));
+    a.update(Action::ScrollUp { x: 10, y: 5 });
+    assert!(matches!(a.overlay, Some(Overlay::Message { scroll, .. }) if scroll == max - 3));
+    a.update(Action::Back);
+    assert!(a.overlay.is_none());
+}
