@@ -388,21 +388,30 @@ impl<'a> Search<'a> {
     }
 
     /// True when a flexible stop whose stay may begin no later than
-    /// `latest_begin` must be late if placed anywhere after the stop at `q`
-    /// (a separator the car leaves after that time).
+    /// `latest_begin` makes the plan late if placed anywhere after the stop
+    /// at `q`: the car cannot leave `q` before that time (a separator it
+    /// leaves later, or a stay that cannot end earlier).
+    ///
+    /// The clock never runs backwards along a route except by the time warp
+    /// of a late stop, so such a placement is late itself or some stop in
+    /// between is: the scans stop there.
     #[inline]
     pub fn late_after(&self, q: usize, latest_begin: Secs) -> bool {
         let w = &self.inst.windows[self.route[q].ev as usize];
-        w.kind == Kind::Separator && w.depart > latest_begin
+        let earliest_leave = if w.kind == Kind::Separator {
+            w.depart
+        } else {
+            w.open.saturating_add(w.dur)
+        };
+        earliest_leave > latest_begin
     }
 
     /// True when a stop whose stay ends no earlier than `earliest_end`
-    /// makes the stop at `q` late if placed anywhere before it (a separator
-    /// to be reached before that time).
+    /// makes the plan late if placed anywhere before the stop at `q` (whose
+    /// stay must begin before that time; see [`Search::late_after`]).
     #[inline]
     pub fn late_before(&self, q: usize, earliest_end: Secs) -> bool {
-        let w = &self.inst.windows[self.route[q].ev as usize];
-        w.kind == Kind::Separator && w.close < earliest_end
+        self.inst.windows[self.route[q].ev as usize].close < earliest_end
     }
 
     /// The window of the stop at `i`.

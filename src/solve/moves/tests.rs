@@ -75,7 +75,8 @@ fn scans_generate_the_allowed_moves_and_prune_only_late_ones() {
 }
 
 #[test]
-fn unpruned_scans_on_a_one_day_trip_generate_every_allowed_move() {
+fn on_a_one_day_trip_every_on_time_move_is_scanned() {
+    // No separators: only the windows of the stops themselves prune.
     let inst = {
         let mut p = GenParams::new(10, 1, 4);
         p.typed_share = 0.5;
@@ -84,7 +85,52 @@ fn unpruned_scans_on_a_one_day_trip_generate_every_allowed_move() {
     let s = Search::new(&inst, bfd_route(&inst));
     let scanned: HashSet<Move> = all_moves(&s).into_iter().map(|(m, _)| m).collect();
     let expected: HashSet<Move> = allowed_moves(&s).into_iter().collect();
-    assert_eq!(scanned, expected);
+    assert!(scanned.is_subset(&expected));
+    let on_time: HashSet<Move> = expected
+        .iter()
+        .copied()
+        .filter(|m| evaluate(&inst, &s.apply(m)).late_s == 0)
+        .collect();
+    assert!(!on_time.is_empty());
+    assert!(
+        on_time.is_subset(&scanned),
+        "on-time moves not scanned: {:?}",
+        on_time.difference(&scanned).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn windows_prune_moves_that_must_be_late() {
+    // Tight windows (the TSPTW case): a stop cannot go after a stop that
+    // cannot be left before its own latest begin; such moves are pruned and
+    // every pruned move is late.
+    let t = crate::bench::tsptw::Tsptw {
+        name: "tight".into(),
+        matrix: (0..6)
+            .map(|i: i32| (0..6).map(|j: i32| f64::from((i - j).abs() * 10)).collect())
+            .collect(),
+        windows: vec![
+            (0.0, 1000.0),
+            (10.0, 15.0),
+            (20.0, 25.0),
+            (30.0, 35.0),
+            (200.0, 210.0),
+            (400.0, 410.0),
+        ],
+    };
+    let inst = prepare(&t.to_trip()).expect("compiles");
+    let s = Search::new(&inst, bfd_route(&inst));
+    assert_eq!(evaluate(&inst, s.route()).late_s, 0);
+    let scanned: HashSet<Move> = all_moves(&s).into_iter().map(|(m, _)| m).collect();
+    let expected: HashSet<Move> = allowed_moves(&s).into_iter().collect();
+    assert!(scanned.is_subset(&expected));
+    assert!(scanned.len() < expected.len(), "nothing was pruned");
+    for m in expected.difference(&scanned) {
+        assert!(
+            evaluate(&inst, &s.apply(m)).late_s > 0,
+            "{m:?} pruned but on time"
+        );
+    }
 }
 
 #[test]
