@@ -1,42 +1,29 @@
-//! Geometry and the geographic travel model, as `docs/model.md` defines it.
-//!
-//! The generator keeps its own copy of these few formulas so that it can lay
-//! out a feasible reference schedule without depending on the solver side of
-//! the crate.
+//! Geometry for laying out a trip; the travel model itself is the crate's
+//! ([`crate::travel`], docs/model.md), so the reference schedule uses
+//! exactly the distances and driving times the solvers will see.
 
 use chrono::TimeDelta;
 
 use crate::model::Coord;
+use crate::travel::{self, DEFAULT_DETOUR, EARTH_RADIUS_KM};
 
-/// Earth radius of the haversine formula, km (docs/model.md).
-const EARTH_RADIUS_KM: f64 = 6371.0088;
-
-/// Metres per degree of latitude on that sphere.
+/// Metres per degree of latitude on the haversine sphere.
 const M_PER_DEG: f64 = EARTH_RADIUS_KM * 1000.0 * std::f64::consts::PI / 180.0;
 
-/// Road km per great-circle km, the default detour of DESIGN §2.
-pub const DETOUR: f64 = 1.3;
-
-/// Great-circle distance, km.
+/// Great-circle distance, km ([`travel::haversine_km`]).
 pub fn haversine_km(a: Coord, b: Coord) -> f64 {
-    let (la1, la2) = (a.lat.to_radians(), b.lat.to_radians());
-    let dla = la2 - la1;
-    let dlo = (b.lon - a.lon).to_radians();
-    let h = (dla / 2.0).sin().powi(2) + la1.cos() * la2.cos() * (dlo / 2.0).sin().powi(2);
-    2.0 * EARTH_RADIUS_KM * h.sqrt().min(1.0).asin()
+    travel::haversine_km(a, b)
 }
 
-/// Road distance of the geographic model, km.
+/// Road distance of the geographic model with the default detour, km.
 pub fn road_km(a: Coord, b: Coord) -> f64 {
-    haversine_km(a, b) * DETOUR
+    haversine_km(a, b) * DEFAULT_DETOUR
 }
 
-/// Driving time for a road distance by the speed bands of docs/model.md,
-/// rounded to whole seconds.
+/// Driving time for a road distance, as the geographic matrix computes it
+/// (speed bands, whole seconds).
 pub fn drive_time(road_km: f64) -> TimeDelta {
-    let d = road_km.max(0.0);
-    let hours = d.min(3.0) / 25.0 + (d - 3.0).clamp(0.0, 12.0) / 45.0 + (d - 15.0).max(0.0) / 80.0;
-    TimeDelta::seconds((hours * 3600.0).round() as i64)
+    TimeDelta::seconds(travel::minutes_to_secs(travel::band_hours(road_km) * 60.0))
 }
 
 /// The point `metres` away from `from` in direction `bearing` (radians from
