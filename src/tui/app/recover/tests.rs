@@ -331,3 +331,27 @@ fn edits_with_problems_are_recovered_too() {
     assert_eq!(b.trip, t);
     assert!(b.error_count() > 0, "still marked, for the user to fix");
 }
+
+#[test]
+fn a_recovery_file_that_cannot_be_written_is_said_once() {
+    let s = Setup::new();
+    // The data folder is a file: nothing can be created in it.
+    std::fs::write(s.tmp.path().join("data"), "not a folder").expect("write");
+    let mut a = App::new(options(), Keymap::default(), Some(s.dirs()));
+    assert!(a.open(&s.trip));
+    a.update(Action::DeleteEvent);
+    let st = a.status.clone().expect("a message");
+    assert!(
+        st.error && st.text.contains("cannot write the recovery file"),
+        "{st:?}"
+    );
+    a.update(Action::DeleteEvent);
+    assert!(
+        a.status
+            .as_ref()
+            .is_none_or(|st| !st.text.contains("recovery")),
+        "{:?}",
+        a.status
+    );
+    assert!(a.dirty(), "the edits themselves are fine");
+}
