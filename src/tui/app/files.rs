@@ -113,7 +113,25 @@ impl App {
                 true
             }
             Err(e) => {
-                let mut lines: Vec<String> = e.problems().iter().map(ToString::to_string).collect();
+                let lines: Vec<String> = e.problems().iter().map(ToString::to_string).collect();
+                if let Some(trip) = Self::readable_despite(&e, path) {
+                    // Only the trip's rules are broken: open it to be fixed,
+                    // with its problems in front (solving waits for them).
+                    self.replace_trip(trip, Some(path.to_path_buf()));
+                    self.remember(path);
+                    self.say(format!(
+                        "opened {} with {} problem(s) to fix",
+                        path.display(),
+                        lines.len()
+                    ));
+                    self.check_recovery();
+                    self.show(Overlay::message(
+                        format!("{} problem(s) in {}", lines.len(), path.display()),
+                        lines,
+                    ));
+                    return true;
+                }
+                let mut lines = lines;
                 if lines.is_empty() {
                     lines.push(e.to_string());
                 }
@@ -124,6 +142,17 @@ impl App {
                 false
             }
         }
+    }
+
+    /// The trip of a file that failed only the semantic checks (a trip saved
+    /// while it still had problems, say after a calendar import), read
+    /// without them; `None` when the file cannot be read as a trip at all.
+    fn readable_despite(e: &io::LoadError, path: &Path) -> Option<Trip> {
+        if !matches!(e, io::LoadError::Invalid(_)) {
+            return None;
+        }
+        let text = std::fs::read_to_string(path).ok()?;
+        io::parse_unchecked(&text, &path.display().to_string()).ok()
     }
 
     /// Starts a new trip to be saved at `path` (a file that does not exist yet).

@@ -160,6 +160,47 @@ fn save_open_and_recent_files() {
 }
 
 #[test]
+fn a_trip_that_breaks_only_the_rules_opens_with_its_problems() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut a = with_trip();
+    a.dirs = Some(Dirs::single(tmp.path().join("cfg")));
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad");
+    let overlap = tmp.path().join("overlap.toml");
+    std::fs::copy(data.join("overlap.toml"), &overlap).expect("copy");
+    assert!(a.open(&overlap), "{:?}", a.overlay);
+    assert_eq!(a.path.as_deref(), Some(overlap.as_path()));
+    let text = std::fs::read_to_string(&overlap).expect("read");
+    assert_eq!(
+        a.trip,
+        crate::io::parse_unchecked(&text, "x").expect("parses")
+    );
+    let Some(Overlay::Message { title, .. }) = &a.overlay else {
+        panic!("no problem list: {:?}", a.overlay)
+    };
+    assert!(title.contains("problem(s) in"), "{title}");
+    // Solving waits until they are fixed.
+    a.overlay = None;
+    a.update(Action::Solve);
+    assert!(!a.busy());
+    assert!(
+        a.status
+            .as_ref()
+            .is_some_and(|s| s.error && s.text.contains("fix them first")),
+        "{:?}",
+        a.status
+    );
+    // A file that is not a trip at all still does not open.
+    let before = a.trip.clone();
+    let syntax = tmp.path().join("syntax.toml");
+    std::fs::copy(data.join("syntax.toml"), &syntax).expect("copy");
+    assert!(!a.open(&syntax));
+    assert!(
+        matches!(&a.overlay, Some(Overlay::Message { title, .. }) if title.starts_with("Cannot open"))
+    );
+    assert_eq!(a.trip, before);
+}
+
+#[test]
 fn solving_an_empty_or_invalid_trip_says_why() {
     let mut a = app();
     a.update(Action::Solve);
