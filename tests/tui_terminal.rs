@@ -32,6 +32,14 @@ struct Session {
 
 impl Session {
     fn start(trip: &Path, config: &Path) -> Session {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_evplan"));
+        cmd.arg(trip).env("EVPLAN_CONFIG_DIR", config);
+        Session::spawn(cmd)
+    }
+
+    /// Runs `cmd` with the terminal as its standard streams and controlling
+    /// terminal.
+    fn spawn(mut cmd: Command) -> Session {
         let (mut m, mut s) = (0, 0);
         let size = libc::winsize {
             ws_row: 24,
@@ -52,10 +60,7 @@ impl Session {
         assert_eq!(rc, 0, "openpty: {}", std::io::Error::last_os_error());
         // SAFETY: both descriptors were just opened and are owned here only.
         let (master, slave) = unsafe { (OwnedFd::from_raw_fd(m), OwnedFd::from_raw_fd(s)) };
-        let mut cmd = Command::new(env!("CARGO_BIN_EXE_evplan"));
-        cmd.arg(trip)
-            .env("EVPLAN_CONFIG_DIR", config)
-            .env("TERM", "xterm-256color")
+        cmd.env("TERM", "xterm-256color")
             .stdin(Stdio::from(slave.try_clone().expect("dup")))
             .stdout(Stdio::from(slave.try_clone().expect("dup")))
             .stderr(Stdio::from(slave));
@@ -254,4 +259,50 @@ fn quitting_restores_the_terminal() {
     assert!(status.success(), "{status:?}");
     s.wait_for(before, LEAVE_ALT);
     assert_eq!(s.modes(), (true, true));
+}
+
+/// Set for the child run of [`a_panic_restores_the_terminal`].
+const PANIC_CHILD: &str = "EVPLAN_TEST_PANIC_CHILD";
+
+#[test]
+fn a_panic_restores_the_terminal() {
+    let mut cmd = Command::new(std::env::current_exe().expect("test binary"));
+    cmd.args([
+        "--ignored",
+        "--exact",
+        "panics_on_the_terminal",
+        "--nocapture",
+    ])
+    .env(PANIC_CHILD, "1");
+    let mut s = Session::spawn(cmd);
+    let status = s.wait();
+    let out = s.output();
+    assert!(!status.success(), "the child test panicked: {status:?}");
+    let text = String::from_utf8_lossy(&out);
+    let entered = text
+        .find("\x1b[?1049h")
+        .expect("the child took the terminal");
+    let left = text
+        .rfind("\x1b[?1049l")
+        .expect("the terminal was restored");
+    let message = text
+        .find("deliberate panic")
+        .expect("the panic is reported");
+    assert!(
+        entered < left && left < message,
+        "restored before the report:\n{text}"
+    );
+    assert_eq!(s.modes(), (true, true), "cooked mode with echo again");
+}
+
+/// The child of [`a_panic_restores_the_terminal`]: panics with the planner's
+/// terminal set up. Ignored: it is only meaningful on a pseudo-terminal.
+#[test]
+#[ignore = "run by a_panic_restores_the_terminal on a pseudo-terminal"]
+fn panics_on_the_terminal() {
+    if std::env::var_os(PANIC_CHILD).is_none() {
+        eprintln!("skipped: only a_panic_restores_the_terminal runs this, on a pseudo-terminal");
+        return;
+    }
+    let _ = evplan::tui::with_terminal(|_| -> anyhow::Result<()> { panic!("deliberate panic") });
 }
