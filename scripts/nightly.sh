@@ -10,7 +10,9 @@ LOG_DIR="${LOG_DIR:-target/nightly}"
 mkdir -p "$LOG_DIR"
 
 echo "== property tests: thousands of generated trips x every solver"
-time cargo test --release --test properties -- --include-ignored 2>&1 | tee "$LOG_DIR/properties.log"
+# About 1.1 s CPU a trip (release): the default 2,000 take ~37 min CPU.
+# EVPLAN_PROPERTY_CASES sets the number (docs/reliability.md).
+time nice -n 10 cargo test --release --test properties -- --include-ignored 2>&1 | tee "$LOG_DIR/properties.log"
 
 echo "== hostile files (20,000 events, 5 MB lines, deep nesting) and their times"
 cargo test --release --test hostile -- --include-ignored --nocapture 2>&1 | tee "$LOG_DIR/hostile.log"

@@ -81,11 +81,11 @@ fn bfd_plans_of_fifty_generated_trips_verify() {
     );
 }
 
-/// Generated trips of `events` events with this share of fixed events,
+/// Generated trips of `events` events with these shares of fixed and typed events,
 /// seeds 1..=`count`: random days for odd seeds, 1–5 days (tighter) for
 /// even ones. Returns how many got a feasible BFD plan (every plan is
 /// checked as above).
-fn feasible_count(events: usize, fixed_share: f64, count: u64) -> usize {
+fn feasible_count(events: usize, fixed_share: f64, typed_share: f64, count: u64) -> usize {
     (1..=count)
         .filter(|&seed| {
             let days = if seed % 2 == 1 {
@@ -95,6 +95,7 @@ fn feasible_count(events: usize, fixed_share: f64, count: u64) -> usize {
             };
             let mut p = GenParams::new(events, days, seed);
             p.fixed_share = fixed_share;
+            p.typed_share = typed_share;
             let trip = generate(&p);
             check(&trip, &format!("generated seed {seed}, {events} events"))
         })
@@ -102,21 +103,22 @@ fn feasible_count(events: usize, fixed_share: f64, count: u64) -> usize {
 }
 
 /// Measured (docs/reliability.md): 100, 100 and 99 of 100 with the default
-/// mix; 96 of 100 at 120 events when 70 % of the events are fixed. The
-/// bounds leave a margin of a few trips, so a regression still fails.
+/// mix; 94 of 100 at 120 events when 90 % of the events are fixed and half
+/// the flexible ones typed. The bounds leave a margin of a few trips, so a
+/// regression still fails.
 #[test]
 fn bfd_finds_a_feasible_plan_for_almost_every_generated_trip() {
     let mut total = 0;
     for events in [30, 60, 120] {
-        total += feasible_count(events, 0.35, 100);
+        total += feasible_count(events, 0.35, 0.3, 100);
     }
     assert!(
         total >= 296,
         "only {total} of 300 generated trips got a feasible BFD plan"
     );
-    let tight = feasible_count(120, 0.7, 100);
+    let tight = feasible_count(120, 0.9, 0.5, 100);
     assert!(
-        tight >= 93,
+        tight >= 91,
         "only {tight} of 100 trips with many fixed events got a feasible BFD plan"
     );
 }
