@@ -224,7 +224,7 @@ fn main() {
             let z = out.size.unwrap_or_default();
             eprintln!(
                 "N={n} seed={seed} {} wall={wall:.2} cpu={cpu:.2} build={:.3} cuts={:.3} solve={:.3} \
-                 f={:.6} bound={} gap={} vars={} bins={} rows={} arcs={}/{} cuts_kept={} nodes={} warm={:?}",
+                 f={:.6} bound={} gap={} vars={} bins={} rows={} arcs={}/{} cuts_kept={} fixed={} nodes={} warm={:?}",
                 out.status.as_str(),
                 out.build_s,
                 out.cuts_s,
@@ -238,6 +238,7 @@ fn main() {
                 z.arcs,
                 z.arcs_considered,
                 z.cuts,
+                z.fixed,
                 out.nodes,
                 out.warm_start,
             );

@@ -334,6 +334,8 @@ fn assert_verified(trip: &Trip, inst: &Instance, s: &Solution, what: &str) {
 #[test]
 fn mip_matches_exhaustive_enumeration_on_tiny_trips() {
     let (mut feasible, mut infeasible, mut charging, mut typed, mut nights) = (0, 0, 0, 0, 0);
+    // Trips where reduced-cost fixing against the warm start removed something.
+    let mut fixed = 0;
     for seed in 0..40u64 {
         let trip = tiny(seed);
         let inst = prepare(&trip).expect("compiles");
@@ -356,6 +358,7 @@ fn mip_matches_exhaustive_enumeration_on_tiny_trips() {
                 charging += usize::from(route.iter().any(|s| s.charge));
                 typed += usize::from(inst.events.iter().any(|e| e.cands.len() > 1));
                 nights += usize::from(inst.days > 1);
+                fixed += usize::from(stat(&s, "fixed").is_some_and(|v| v != "0"));
                 assert!(s.optimal, "{what}: {:?}", s.stats);
                 assert!(s.cost.feasible(), "{what}");
                 assert!(
@@ -388,6 +391,7 @@ fn mip_matches_exhaustive_enumeration_on_tiny_trips() {
         charging >= 5 && typed >= 5 && nights >= 5,
         "{charging} charging, {typed} typed, {nights} multi-day"
     );
+    assert!(fixed >= 5, "reduced-cost fixing ran on {fixed} trips only");
 }
 
 #[test]

@@ -29,6 +29,7 @@
 mod cuts;
 mod diagnose;
 mod ffi;
+mod fixing;
 mod layout;
 mod model;
 mod prep;
@@ -131,6 +132,8 @@ pub struct ModelSize {
     pub arcs_forced: usize,
     /// Subtour cuts added at the root (included in `constraints`).
     pub cuts: usize,
+    /// Binaries fixed by reduced cost against the warm start (still counted as variables).
+    pub fixed: usize,
 }
 
 /// What happened to the warm start.
@@ -193,6 +196,7 @@ impl MipOutcome {
                 ),
             );
             put("cuts", z.cuts.to_string());
+            put("fixed", z.fixed.to_string());
         }
         put("nodes", self.nodes.to_string());
         if let Some(v) = self.mip_objective {

@@ -44,25 +44,30 @@ const EPS: f64 = 1e-9;
 /// last [`STALL_ROUNDS`] rounds closed less than [`STALL_SHARE`] of the gap
 /// to `upper`, the warm start's objective without the offset), the rounds
 /// run out, the deadline (if any) passes or `watch` is cancelled; returns
-/// how many were kept (those binding at the last LP point).
+/// how many were kept (those binding at the last LP point) and how many
+/// binaries were then fixed by reduced cost against `warm` (the point whose
+/// objective is `upper`; see [`fixing`](super::fixing)).
 pub(crate) fn add_subtour_cuts(
     m: &mut Model,
     p: &Prep,
     watch: &Watch,
     deadline: Option<Instant>,
     upper: Option<f64>,
-) -> usize {
+    warm: Option<&[f64]>,
+) -> (usize, usize) {
     let mut relaxed = m.clone();
     for c in &mut relaxed.cols {
         c.integer = false;
     }
     let Ok(mut lp) = super::run::to_highs(&relaxed) else {
-        return 0;
+        return (0, 0);
     };
     lp.set_option("threads", 1);
     let mut seen: HashSet<(Vec<bool>, Option<usize>, bool)> = HashSet::new();
     let mut pool: Vec<Row> = Vec::new();
     let mut last: Option<Vec<f64>> = None;
+    // Row duals of the last LP and how many cuts it had.
+    let mut duals: Option<(Vec<f64>, usize)> = None;
     let mut bounds: Vec<f64> = Vec::new();
     for _ in 0..MAX_ROUNDS {
         let left = deadline.map(|d| d.saturating_duration_since(Instant::now()));
@@ -78,7 +83,9 @@ pub(crate) fn add_subtour_cuts(
         if solved.status() != highs::HighsModelStatus::Optimal {
             break;
         }
-        let x = solved.get_solution().columns().to_vec();
+        let solution = solved.get_solution();
+        let x = solution.columns().to_vec();
+        duals = Some((solution.dual_rows().to_vec(), pool.len()));
         let bound = solved.objective_value();
         if let Some(&before) = bounds
             .len()
@@ -106,13 +113,22 @@ pub(crate) fn add_subtour_cuts(
         }
     }
     // Keep the cuts that bind at the last LP point: the rest only cost HiGHS time.
-    let Some(x) = last else { return 0 };
+    let Some(x) = last else { return (0, 0) };
+    let fixed = match (duals, upper, warm) {
+        (Some((y, in_lp)), Some(upper), Some(warm)) => {
+            let mut rows: Vec<Row> = m.rows.clone();
+            rows.extend(pool[..in_lp].iter().cloned());
+            let refs: Vec<&Row> = rows.iter().collect();
+            super::fixing::fix_by_reduced_cost(m, &refs, &y, upper, warm)
+        }
+        _ => 0,
+    };
     let before = m.rows.len();
     m.rows.extend(
         pool.into_iter()
             .filter(|r| r.terms.iter().map(|&(j, a)| a * x[j]).sum::<f64>() <= r.rhs + BINDING),
     );
-    m.rows.len() - before
+    (m.rows.len() - before, fixed)
 }
 
 /// A sparse flow network with residual capacities.

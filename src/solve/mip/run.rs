@@ -68,6 +68,7 @@ pub(crate) fn run(
         arcs_considered: p.pairs,
         arcs_forced: p.arcs.iter().filter(|a| a.forced).count(),
         cuts: 0,
+        fixed: 0,
     });
     let start_point = match &fallback {
         Some((r, c)) if c.feasible() => match warm::point(inst, &p, &m, r) {
@@ -104,11 +105,19 @@ pub(crate) fn run(
     let mut m = m;
     let cuts_started = Instant::now();
     let upper = start_point.as_ref().map(|x| m.objective(x) - m.offset);
-    let added = cuts::add_subtour_cuts(&mut m, &p, &watch, cut_deadline, upper);
+    let (added, fixed) = cuts::add_subtour_cuts(
+        &mut m,
+        &p,
+        &watch,
+        cut_deadline,
+        upper,
+        start_point.as_deref(),
+    );
     out.cuts_s = cuts_started.elapsed().as_secs_f64();
     if let Some(z) = &mut out.size {
         z.constraints = m.rows.len();
         z.cuts = added;
+        z.fixed = fixed;
     }
     let left = opts.time_limit.map(|l| l.saturating_sub(started.elapsed()));
     if cancel.load(Ordering::Relaxed) || left.is_some_and(|l| l.is_zero()) {
