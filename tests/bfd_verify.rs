@@ -102,10 +102,10 @@ fn feasible_count(events: usize, fixed_share: f64, typed_share: f64, count: u64)
         .count()
 }
 
-/// Measured (docs/reliability.md): 100, 100 and 99 of 100 with the default
-/// mix; 94 of 100 at 120 events when 90 % of the events are fixed and half
-/// the flexible ones typed. The bounds leave a margin of a few trips, so a
-/// regression still fails.
+/// Measured (docs/reliability.md): 300 of the 300 default trips (299 before
+/// the charge-moving repair); 99 of 100 at 120 events with 90 % fixed and
+/// half the flexible events typed (94 before). The bounds leave a margin of
+/// a few trips, so a regression still fails.
 #[test]
 fn bfd_finds_a_feasible_plan_for_almost_every_generated_trip() {
     let mut total = 0;
@@ -113,12 +113,12 @@ fn bfd_finds_a_feasible_plan_for_almost_every_generated_trip() {
         total += feasible_count(events, 0.35, 0.3, 100);
     }
     assert!(
-        total >= 296,
+        total >= 298,
         "only {total} of 300 generated trips got a feasible BFD plan"
     );
     let tight = feasible_count(120, 0.9, 0.5, 100);
     assert!(
-        tight >= 91,
+        tight >= 96,
         "only {tight} of 100 trips with many fixed events got a feasible BFD plan"
     );
 }

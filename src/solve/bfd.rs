@@ -228,6 +228,59 @@ fn insert_all(inst: &Instance, flexible: &[usize]) -> Vec<Stop> {
     }
     if !cache.cost.feasible() {
         repair(inst, &mut route, &mut cache);
+        if !evaluate(inst, &route).feasible() {
+            cache.build(inst, &route);
+            move_charges(inst, &mut route, &mut cache);
+        }
     }
     route
+}
+
+/// A charge is moved at most this many stops away in [`move_charges`].
+pub const CHARGE_MOVE_SPAN: usize = 30;
+
+/// The last repair step: move a charging session from one stop to another
+/// (at most [`CHARGE_MOVE_SPAN`] stops away), kept when the penalised cost
+/// drops, until nothing moves. The greedy planner ranks stops by range per
+/// minute and may charge just before a fixed event, whose walk then makes
+/// it late; moving that session to a stop with slack fixes it, which no
+/// relocation of events can. Leaves `cache` built for `route`.
+fn move_charges(inst: &Instance, route: &mut [Stop], cache: &mut Cache) {
+    let n = route.len();
+    let mut head: Vec<Stop> = Vec::with_capacity(CHARGE_MOVE_SPAN + 1);
+    for _ in 0..REPAIR_SWEEPS {
+        let cost = cache.cost;
+        if cost.feasible() {
+            return;
+        }
+        let mut best: Option<(f64, usize, usize)> = None;
+        for j in (0..n).filter(|&j| route[j].charge) {
+            let lo = j.saturating_sub(CHARGE_MOVE_SPAN);
+            let hi = (j + CHARGE_MOVE_SPAN).min(n - 1);
+            for k in lo..=hi {
+                if route[k].charge || !inst.can_charge(route[k].loc as usize) {
+                    continue;
+                }
+                let (a, b) = (j.min(k), j.max(k));
+                head.clear();
+                head.extend_from_slice(&route[a..=b]);
+                head[j - a].charge = false;
+                head[k - a].charge = true;
+                let c = cache.eval_with(inst, route, a, &head, b + 1).penalised();
+                if c < cost.penalised() - 1e-9 && best.is_none_or(|(bc, ..)| c < bc) {
+                    best = Some((c, j, k));
+                }
+            }
+        }
+        let Some((_, j, k)) = best else { return };
+        route[j].charge = false;
+        route[k].charge = true;
+        let exact = evaluate(inst, route);
+        if exact.penalised() >= cost.penalised() - 1e-9 {
+            route[j].charge = true;
+            route[k].charge = false;
+            return;
+        }
+        cache.build(inst, route);
+    }
 }
