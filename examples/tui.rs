@@ -97,6 +97,7 @@ fn bench(args: &[String], (w, h): (u16, u16)) -> anyhow::Result<()> {
         iterations: Some(1),
         today: chrono::NaiveDate::from_ymd_opt(2026, 12, 14).unwrap_or_default(),
         base_dir: None,
+        tz: evplan::interop::tz::DEFAULT_TZ,
     };
     let mut app = App::new(opts, Keymap::default(), None);
     anyhow::ensure!(app.open(&trip), "cannot open {}", trip.display());

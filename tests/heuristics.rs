@@ -74,7 +74,11 @@ fn the_hybrid_with_the_mip_is_reproducible_on_a_small_trip() {
     );
     assert_eq!(a.bound, b.bound);
     if let Some(bound) = a.bound {
-        assert!(bound <= a.cost.objective + 1e-6, "bound {bound} above f {}", a.cost.objective);
+        assert!(
+            bound <= a.cost.objective + 1e-6,
+            "bound {bound} above f {}",
+            a.cost.objective
+        );
     }
     if a.optimal {
         assert!(a.bound.is_some(), "an optimal plan has its bound");
