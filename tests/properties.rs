@@ -43,6 +43,13 @@ fn make(
     typed: f64,
     twist: Twist,
 ) -> Option<Trip> {
+    if std::env::var_os("EVPLAN_PROPERTY_TRACE").is_some() {
+        // A crash in native code ends the process before proptest can report
+        // the case; this line names it.
+        eprintln!(
+            "case: events {events} days {days} seed {seed} fixed {fixed:?} typed {typed:?} {twist:?}"
+        );
+    }
     let mut p = GenParams::new(events, days.min(events.div_ceil(2)), seed);
     p.fixed_share = fixed;
     p.typed_share = typed;
@@ -103,6 +110,9 @@ struct Outcome {
 
 /// Runs `name` on `trip` and checks its plan against the verifier.
 fn run(trip: &Trip, name: &str, budget: u64, seed: u64) -> Result<Outcome, TestCaseError> {
+    if std::env::var_os("EVPLAN_PROPERTY_TRACE").is_some() {
+        eprintln!("  solver {name}, budget {budget}");
+    }
     let inst = solve::prepare(trip).map_err(|e| TestCaseError::fail(format!("prepare: {e}")))?;
     let solver =
         solve::by_name(name).ok_or_else(|| TestCaseError::fail(format!("no solver {name}")))?;
