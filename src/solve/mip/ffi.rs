@@ -211,7 +211,16 @@ pub(crate) fn iis_rows(solved: &mut highs::SolvedModel, cols: usize, rows: usize
     let strategy = highs_sys::kHighsIisStrategyFromLpRowPriority;
     let (mut ncol, mut nrow) = (0, 0);
     // The C API documents some lengths loosely; room for every column and row in each buffer.
-    let len = cols.max(rows).max(1);
+    // HiGHS's own counts too: its instance may hold rows (cuts) our model has not.
+    // SAFETY: a live instance; the getters only read.
+    let (hcols, hrows) = unsafe {
+        (
+            highs_sys::Highs_getNumCol(ptr),
+            highs_sys::Highs_getNumRow(ptr),
+        )
+    };
+    let own = |n: highs_sys::HighsInt| usize::try_from(n).unwrap_or(0);
+    let len = cols.max(rows).max(own(hcols)).max(own(hrows)).max(1);
     let mut col_index = vec![0; len];
     let mut col_bound = vec![0; len];
     let mut col_status = vec![0; len];
@@ -237,7 +246,7 @@ pub(crate) fn iis_rows(solved: &mut highs::SolvedModel, cols: usize, rows: usize
     if status == highs_sys::kHighsStatusError as c_int {
         return Vec::new();
     }
-    let nrow = usize::try_from(nrow).unwrap_or(0).min(rows);
+    let nrow = usize::try_from(nrow).unwrap_or(0).min(len);
     row_index[..nrow]
         .iter()
         .filter_map(|&r| usize::try_from(r).ok())
