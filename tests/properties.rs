@@ -258,3 +258,19 @@ proptest! {
         }
     }
 }
+
+/// Regression: the 2,000-trip run (proptest seed 2026, about case 1,670)
+/// crashed in HiGHS's IIS call during the hybrid's MIP phase on this trip.
+#[test]
+fn regression_iis_crash_in_the_hybrids_mip_phase() {
+    let trip = make(
+        14,
+        2,
+        5_642_744_436_013_271_880,
+        0.081_707_203_865_688_6,
+        0.655_048_626_138_226_5,
+        Twist::None,
+    )
+    .expect("a valid trip");
+    every_solver(&trip, 5_642_744_436_013_271_880).unwrap();
+}

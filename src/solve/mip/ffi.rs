@@ -204,43 +204,40 @@ pub(crate) fn node_count(solved: &highs::SolvedModel) -> u64 {
 }
 
 /// The rows of an irreducible infeasible subsystem of the LP relaxation, if
-/// HiGHS finds one (empty when the relaxation is feasible). `cols` and
-/// `rows` are the model's sizes.
-pub(crate) fn iis_rows(solved: &mut highs::SolvedModel, cols: usize, rows: usize) -> Vec<usize> {
+/// HiGHS finds one (empty when the relaxation is feasible). `rows` is the
+/// model's row count.
+///
+/// Only the row indices are asked for. HiGHS 1.16's `Highs_getIis` copies
+/// the column and row *status* arrays for every column and row of the LP
+/// even when its IIS holds none (after a cleared IIS), reading past the end
+/// of an empty vector: the 2,000-trip property run crashed there. A null
+/// pointer tells it to skip those copies.
+pub(crate) fn iis_rows(solved: &mut highs::SolvedModel, rows: usize) -> Vec<usize> {
     let ptr = solved.as_mut_ptr();
     let strategy = highs_sys::kHighsIisStrategyFromLpRowPriority;
     let (mut ncol, mut nrow) = (0, 0);
-    // The C API documents some lengths loosely; room for every column and row in each buffer.
-    // HiGHS's own counts too: its instance may hold rows (cuts) our model has not.
-    // SAFETY: a live instance; the getters only read.
-    let (hcols, hrows) = unsafe {
-        (
-            highs_sys::Highs_getNumCol(ptr),
-            highs_sys::Highs_getNumRow(ptr),
-        )
-    };
-    let own = |n: highs_sys::HighsInt| usize::try_from(n).unwrap_or(0);
-    let len = cols.max(rows).max(own(hcols)).max(own(hrows)).max(1);
-    let mut col_index = vec![0; len];
-    let mut col_bound = vec![0; len];
-    let mut col_status = vec![0; len];
+    // SAFETY: a live instance; the getter only reads.
+    let hrows = unsafe { highs_sys::Highs_getNumRow(ptr) };
+    // Room for every row of our model and of HiGHS's (which may hold cuts):
+    // an IIS is a subset of them.
+    let len = rows.max(usize::try_from(hrows).unwrap_or(0)).max(1);
     let mut row_index = vec![0; len];
-    let mut row_bound = vec![0; len];
-    let mut row_status = vec![0; len];
-    // SAFETY: a live instance; every buffer has room for all columns and all
-    // rows, which bounds what HiGHS writes (an IIS is a subset of them).
+    let null = std::ptr::null_mut();
+    // SAFETY: a live instance; `row_index` has room for every row, which
+    // bounds what HiGHS writes there; every other output is null, which the
+    // C API checks before writing.
     let status = unsafe {
         highs_sys::Highs_setIntOptionValue(ptr, c"iis_strategy".as_ptr(), strategy);
         highs_sys::Highs_getIis(
             ptr,
             &mut ncol,
             &mut nrow,
-            col_index.as_mut_ptr(),
+            null,
             row_index.as_mut_ptr(),
-            col_bound.as_mut_ptr(),
-            row_bound.as_mut_ptr(),
-            col_status.as_mut_ptr(),
-            row_status.as_mut_ptr(),
+            null,
+            null,
+            null,
+            null,
         )
     };
     if status == highs_sys::kHighsStatusError as c_int {

@@ -244,7 +244,7 @@ fn infeasible_diagnostics(
             .to_string(),
     ];
     if m.rows.len() <= IIS_MAX_ROWS {
-        let mut named: Vec<String> = ffi::iis_rows(solved, m.cols.len(), m.rows.len())
+        let mut named: Vec<String> = ffi::iis_rows(solved, m.rows.len())
             .into_iter()
             .filter_map(|r| m.rows.get(r))
             .filter_map(|r| describe(inst, p, r.tag))
