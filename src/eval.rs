@@ -13,6 +13,7 @@ mod segment;
 
 pub use charging::plan_charging;
 pub use report::{PlanMeta, Report, StopReport, Violation, to_plan};
+pub(crate) use schedule::Pass;
 pub use schedule::{Visit, evaluate, simulate};
 pub use segment::{Clamp, Scalar, Seg, Summary};
 

@@ -49,23 +49,71 @@ pub fn simulate(inst: &Instance, route: &[Stop], out: &mut Vec<Visit>) -> Cost {
 /// The forward pass of docs/model.md; `record` sees each visit (the end last).
 #[inline(always)]
 fn run<F: FnMut(usize, Visit)>(inst: &Instance, route: &[Stop], record: &mut F) -> Cost {
-    let m = &inst.matrix;
-    let (kmin, kmax, factor) = (inst.kmin, inst.kmax, inst.factor);
-    let mut c = Cost::default();
-    let mut t: Secs = 0;
-    let mut prev = inst.start_loc;
-    let mut k = inst.k0;
-    let mut reference: Secs = 0;
-    let mut day = 1u32;
-    let mut last_fixed = -1i32;
-    let mut last_sep = -1i32;
+    let mut pass = Pass::start(inst);
     for (i, s) in route.iter().enumerate() {
+        let leg = pass.leg_to(inst, s.loc as usize);
+        record(i, pass.step(inst, s, leg));
+    }
+    let (cost, end) = pass.finish(inst, pass.leg_to(inst, inst.end_loc));
+    record(route.len(), end);
+    cost
+}
+
+/// The state of the forward pass between two stops, with the totals so far.
+/// The one implementation of the schedule rules: [`evaluate`] runs it from
+/// the start, BFD's incremental evaluation (`solve::bfd::fast`) resumes it
+/// from a cached state.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Pass {
+    /// The car leaves the last stop (seconds since the start).
+    pub t: Secs,
+    /// Range on leaving the last stop, km.
+    pub k: f64,
+    /// The last stop's location.
+    pub loc: usize,
+    /// The current day's reference start (the last night's departure).
+    pub reference: Secs,
+    /// The last fixed event's and separator's rank seen (−1: none).
+    pub last_fixed: i32,
+    pub last_sep: i32,
+    /// Day number, from 1.
+    pub day: u32,
+    /// Totals so far: km, day seconds, charges, lateness, shortfall, breaks
+    /// (`end_range_km` and `objective` are set by [`Pass::finish`]).
+    pub tot: Cost,
+}
+
+impl Pass {
+    /// At the start: second 0, range k0, day 1.
+    #[inline(always)]
+    pub fn start(inst: &Instance) -> Pass {
+        Pass {
+            t: 0,
+            k: inst.k0,
+            loc: inst.start_loc,
+            reference: 0,
+            last_fixed: -1,
+            last_sep: -1,
+            day: 1,
+            tot: Cost::default(),
+        }
+    }
+
+    /// The leg from the last stop to `to`: km and seconds.
+    #[inline(always)]
+    pub fn leg_to(&self, inst: &Instance, to: usize) -> (f64, Secs) {
+        (inst.matrix.km(self.loc, to), inst.matrix.secs(self.loc, to))
+    }
+
+    /// Drives `leg` to stop `s` and stays there; returns its schedule.
+    #[inline(always)]
+    pub fn step(&mut self, inst: &Instance, s: &Stop, leg: (f64, Secs)) -> Visit {
+        let (leg_km, leg_s) = leg;
+        let c = &mut self.tot;
         let loc = s.loc as usize;
         let w = &inst.windows[s.ev as usize];
-        let leg_km = m.km(prev, loc);
-        let leg_s = m.secs(prev, loc);
-        let a = t + leg_s;
-        let (range_km, short) = drive(&mut c, &mut k, leg_km * factor, kmin);
+        let a = self.t + leg_s;
+        let (range_km, short) = drive(c, &mut self.k, leg_km * inst.factor, inst.kmin);
         c.distance_km += leg_km;
         let rate = inst.rate[loc];
         let charging = s.charge && rate > 0.0;
@@ -90,7 +138,7 @@ fn run<F: FnMut(usize, Visit)>(inst: &Instance, route: &[Stop], record: &mut F) 
             (b + w.dur, b + w.dur + walk)
         };
         let gain = if charging {
-            (kmax - k).min(rate * (g - a) as f64).max(0.0)
+            (inst.kmax - self.k).min(rate * (g - a) as f64).max(0.0)
         } else {
             0.0
         };
@@ -98,53 +146,56 @@ fn run<F: FnMut(usize, Visit)>(inst: &Instance, route: &[Stop], record: &mut F) 
             c.charges += 1;
         }
         if w.fixed_rank >= 0 {
-            if w.fixed_rank < last_fixed {
+            if w.fixed_rank < self.last_fixed {
                 c.breaks += 1;
             }
-            last_fixed = w.fixed_rank;
+            self.last_fixed = w.fixed_rank;
         }
-        record(
-            i,
-            Visit {
-                arrive: a,
-                begin: b,
-                end: e,
-                depart: g,
-                leg_km,
-                leg_s,
-                range_km,
-                gain_km: gain,
-                late_s: late,
-                short_km: short,
-                walk_s: walk,
-                day,
-            },
-        );
+        let visit = Visit {
+            arrive: a,
+            begin: b,
+            end: e,
+            depart: g,
+            leg_km,
+            leg_s,
+            range_km,
+            gain_km: gain,
+            late_s: late,
+            short_km: short,
+            walk_s: walk,
+            day: self.day,
+        };
         if w.sep_rank >= 0 {
-            if w.sep_rank < last_sep {
+            if w.sep_rank < self.last_sep {
                 c.breaks += 1;
             }
-            last_sep = w.sep_rank;
-            c.day_s += a - reference;
-            reference = w.depart;
-            day += 1;
+            self.last_sep = w.sep_rank;
+            c.day_s += a - self.reference;
+            self.reference = w.depart;
+            self.day += 1;
         }
-        k += gain;
-        t = g;
-        prev = loc;
+        self.k += gain;
+        self.t = g;
+        self.loc = loc;
+        visit
     }
-    let leg_km = m.km(prev, inst.end_loc);
-    let leg_s = m.secs(prev, inst.end_loc);
-    let a = t + leg_s;
-    let (range_km, short) = drive(&mut c, &mut k, leg_km * factor, kmin);
-    c.distance_km += leg_km;
-    let late = (a - inst.end_latest).max(0);
-    c.late_s += late;
-    c.day_s += a.min(inst.end_latest) - reference;
-    c.end_range_km = k;
-    record(
-        route.len(),
-        Visit {
+
+    /// Drives `leg` to the end: the cost of the whole route and the end's
+    /// schedule. Leaves the pass as it was.
+    #[inline(always)]
+    pub fn finish(&self, inst: &Instance, leg: (f64, Secs)) -> (Cost, Visit) {
+        let (leg_km, leg_s) = leg;
+        let mut c = self.tot;
+        let mut k = self.k;
+        let a = self.t + leg_s;
+        let (range_km, short) = drive(&mut c, &mut k, leg_km * inst.factor, inst.kmin);
+        c.distance_km += leg_km;
+        let late = (a - inst.end_latest).max(0);
+        c.late_s += late;
+        c.day_s += a.min(inst.end_latest) - self.reference;
+        c.end_range_km = k;
+        c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
+        let end = Visit {
             arrive: a,
             begin: a,
             end: a,
@@ -156,11 +207,10 @@ fn run<F: FnMut(usize, Visit)>(inst: &Instance, route: &[Stop], record: &mut F) 
             late_s: late,
             short_km: short,
             walk_s: 0,
-            day,
-        },
-    );
-    c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
-    c
+            day: self.day,
+        };
+        (c, end)
+    }
 }
 
 /// Uses `used_km` of range on a leg: returns the range on arrival and the

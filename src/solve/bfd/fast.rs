@@ -18,7 +18,7 @@
 //! [`plan_charging`] is `eval::plan_charging` on top of the cache: the same
 //! rules in the same order (a unit test checks they agree).
 
-use crate::eval::{Clamp, Cost, KM_EPS, Seg, Stop, Summary, evaluate, objective};
+use crate::eval::{Clamp, Cost, KM_EPS, Pass, Seg, Stop, Summary, Visit, evaluate, objective};
 use crate::instance::{Instance, Kind, Secs};
 
 /// An extra charging stop must be able to add this share of the capacity
@@ -27,23 +27,6 @@ const MIN_EXTRA_SHARE: f64 = 0.10;
 
 /// Two penalised costs closer than this (relative) are compared exactly.
 const CONFIRM_REL: f64 = 1e-9;
-
-/// The forward pass after one stop, with the totals so far.
-#[derive(Debug, Clone, Copy, Default)]
-struct State {
-    t: Secs,
-    k: f64,
-    loc: usize,
-    reference: Secs,
-    last_fixed: i32,
-    last_sep: i32,
-    km: f64,
-    late: i64,
-    short: f64,
-    day_s: i64,
-    charges: u32,
-    breaks: u32,
-}
 
 /// What the charging planner needs to know of one stop's schedule.
 #[derive(Debug, Clone, Copy, Default)]
@@ -58,7 +41,7 @@ struct Seen {
 #[derive(Debug, Clone, Default)]
 pub struct Cache {
     /// `states[0]`: before the first stop; `states[i + 1]`: after stop i.
-    states: Vec<State>,
+    states: Vec<Pass>,
     /// Per stop, then the end.
     seen: Vec<Seen>,
     /// Leg into stop i (i = n: into the end), km and seconds.
@@ -69,121 +52,31 @@ pub struct Cache {
     pub cost: Cost,
 }
 
-/// The initial state: at the start, second 0, range k0.
-fn start(inst: &Instance) -> State {
-    State {
-        t: 0,
-        k: inst.k0,
-        loc: inst.start_loc,
-        reference: 0,
-        last_fixed: -1,
-        last_sep: -1,
-        ..State::default()
+impl From<Visit> for Seen {
+    #[inline(always)]
+    fn from(v: Visit) -> Seen {
+        Seen {
+            arrive: v.arrive,
+            depart: v.depart,
+            range_km: v.range_km,
+            short_km: v.short_km,
+        }
     }
 }
 
-/// One stop of the forward pass of docs/model.md (as `eval::evaluate`).
+/// One stop of the forward pass (`eval`'s own step).
 #[inline(always)]
-fn step(inst: &Instance, st: &State, s: &Stop, leg: (f64, Secs)) -> (State, Seen) {
-    let (leg_km, leg_s) = leg;
-    let loc = s.loc as usize;
-    let w = &inst.windows[s.ev as usize];
-    let mut n = *st;
-    let a = st.t + leg_s;
-    n.km += leg_km;
-    let mut k = st.k - leg_km * inst.factor;
-    let range_km = k;
-    let mut short = 0.0;
-    if k < inst.kmin - KM_EPS {
-        short = inst.kmin - k;
-        n.short += short;
-        k = inst.kmin;
-    }
-    let rate = inst.rate[loc];
-    let charging = s.charge && rate > 0.0;
-    if s.charge && !charging {
-        n.breaks += 1;
-    }
-    let walk = if charging { inst.walk_s[loc] } else { 0 };
-    let sep = w.kind == Kind::Separator;
-    let close = if sep {
-        w.close.min(w.depart - w.dur - walk)
-    } else {
-        w.close
-    };
-    let mut b = (a + walk).max(w.open);
-    let late = (b - close).max(0);
-    if late > 0 {
-        n.late += late;
-        b = close;
-    }
-    let g = if sep { w.depart } else { b + w.dur + walk };
-    let gain = if charging {
-        (inst.kmax - k).min(rate * (g - a) as f64).max(0.0)
-    } else {
-        0.0
-    };
-    if charging {
-        n.charges += 1;
-    }
-    if w.fixed_rank >= 0 {
-        if w.fixed_rank < n.last_fixed {
-            n.breaks += 1;
-        }
-        n.last_fixed = w.fixed_rank;
-    }
-    if w.sep_rank >= 0 {
-        if w.sep_rank < n.last_sep {
-            n.breaks += 1;
-        }
-        n.last_sep = w.sep_rank;
-        n.day_s += a - n.reference;
-        n.reference = w.depart;
-    }
-    n.k = k + gain;
-    n.t = g;
-    n.loc = loc;
-    let seen = Seen {
-        arrive: a,
-        depart: g,
-        range_km,
-        short_km: short,
-    };
-    (n, seen)
+fn step(inst: &Instance, st: &Pass, s: &Stop, leg: (f64, Secs)) -> (Pass, Seen) {
+    let mut next = *st;
+    let seen = next.step(inst, s, leg).into();
+    (next, seen)
 }
 
 /// The drive to the end and the cost of the whole route.
-fn finish(inst: &Instance, st: &State, leg: (f64, Secs)) -> (Cost, Seen) {
-    let (leg_km, leg_s) = leg;
-    let a = st.t + leg_s;
-    let distance_km = st.km + leg_km;
-    let mut k = st.k - leg_km * inst.factor;
-    let range_km = k;
-    let mut short = 0.0;
-    if k < inst.kmin - KM_EPS {
-        short = inst.kmin - k;
-        k = inst.kmin;
-    }
-    let late = (a - inst.end_latest).max(0);
-    let day_s = st.day_s + (a.min(inst.end_latest) - st.reference);
-    let mut c = Cost {
-        distance_km,
-        day_s,
-        end_range_km: k,
-        charges: st.charges,
-        late_s: st.late + late,
-        short_km: st.short + short,
-        breaks: st.breaks,
-        objective: 0.0,
-    };
-    c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
-    let seen = Seen {
-        arrive: a,
-        depart: a,
-        range_km,
-        short_km: short,
-    };
-    (c, seen)
+#[inline(always)]
+fn finish(inst: &Instance, st: &Pass, leg: (f64, Secs)) -> (Cost, Seen) {
+    let (cost, end) = st.finish(inst, leg);
+    (cost, end.into())
 }
 
 /// The leg between two locations.
@@ -218,9 +111,9 @@ impl Cache {
         let n = route.len();
         self.states.clear();
         self.seen.clear();
-        self.states.push(start(inst));
+        self.states.push(Pass::start(inst));
         self.seen.resize(n + 1, Seen::default());
-        self.states.resize(n + 1, State::default());
+        self.states.resize(n + 1, Pass::default());
         self.segs.clear();
         self.segs.resize(n + 1, Summary::end(inst).range);
         self.refresh(inst, route, 0, true);
@@ -293,11 +186,11 @@ impl Cache {
     ) -> Cost {
         let mut st = self.states[p];
         for s in head {
-            st = step(inst, &st, s, leg(inst, st.loc, s.loc as usize)).0;
+            st = step(inst, &st, s, st.leg_to(inst, s.loc as usize)).0;
         }
         for (j, s) in route.iter().enumerate().skip(resume) {
             let l = if j == resume {
-                leg(inst, st.loc, s.loc as usize)
+                st.leg_to(inst, s.loc as usize)
             } else {
                 self.legs[j]
             };
@@ -311,7 +204,7 @@ impl Cache {
                 return self.join(inst, &st, j + 1);
             }
         }
-        finish(inst, &st, leg(inst, st.loc, inst.end_loc)).0
+        finish(inst, &st, st.leg_to(inst, inst.end_loc)).0
     }
 
     /// A lower bound on the penalised cost of any route that keeps
@@ -321,29 +214,30 @@ impl Cache {
     pub fn insertion_floor(&self, inst: &Instance, p: usize, ev: usize, floor: f64) -> f64 {
         let st = &self.states[p];
         let w = &inst.windows[ev];
-        let late = st.late + (st.t.max(w.open) - w.close).max(0);
+        let late = st.tot.late_s + (st.t.max(w.open) - w.close).max(0);
         floor
             + crate::eval::PENALTY_PER_LATE_MIN * late as f64 / 60.0
-            + crate::eval::PENALTY_PER_SHORT_KM * st.short
-            + crate::eval::PENALTY_PER_BREAK * f64::from(st.breaks)
+            + crate::eval::PENALTY_PER_SHORT_KM * st.tot.short_km
+            + crate::eval::PENALTY_PER_BREAK * f64::from(st.tot.breaks)
     }
 
     /// The cost when the state `st` after stop i − 1 agrees in time with
     /// the cached one: the cached totals of the rest, the range through the
     /// summary of the rest.
-    fn join(&self, inst: &Instance, st: &State, i: usize) -> Cost {
+    fn join(&self, inst: &Instance, st: &Pass, i: usize) -> Cost {
         let o = &self.states[i];
         let tot = &self.cost;
         let x = -st.k + self.legs[i].0 * inst.factor;
         let seg = &self.segs[i];
+        let (now, was) = (&st.tot, &o.tot);
         let mut c = Cost {
-            distance_km: st.km + (tot.distance_km - o.km),
-            day_s: st.day_s + (tot.day_s - o.day_s),
+            distance_km: now.distance_km + (tot.distance_km - was.distance_km),
+            day_s: now.day_s + (tot.day_s - was.day_s),
             end_range_km: -seg.f.at(x),
-            charges: st.charges + (tot.charges - o.charges),
-            late_s: st.late + (tot.late_s - o.late),
-            short_km: st.short + seg.penalty(x),
-            breaks: st.breaks + (tot.breaks - o.breaks),
+            charges: now.charges + (tot.charges - was.charges),
+            late_s: now.late_s + (tot.late_s - was.late_s),
+            short_km: now.short_km + seg.penalty(x),
+            breaks: now.breaks + (tot.breaks - was.breaks),
             objective: 0.0,
         };
         c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
