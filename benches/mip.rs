@@ -24,62 +24,71 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+use clap::{Parser, ValueEnum};
 use evplan::bench::generate::{GenParams, generate};
 use evplan::eval::{PlanMeta, evaluate, to_plan};
 use evplan::solve::mip::{MipOptions, MipStatus, solve_exact};
 use evplan::solve::{Context, NoProgress, StopRule, bfd, prepare};
 
+/// The MIP benchmark (docs/benchmarks.md, "MIP").
+#[derive(Parser)]
 struct Opts {
+    /// Event counts N of the generated trips.
+    #[arg(long, value_delimiter = ',', default_value = "5,10,15,20,25,30,40")]
     sizes: Vec<usize>,
+    /// Trips per size (seeds 0..trips).
+    #[arg(long, default_value_t = 10)]
     trips: u64,
+    /// Only these seeds (instead of 0..trips).
+    #[arg(long, value_delimiter = ',')]
     seeds: Option<Vec<u64>>,
+    /// The limit per trip, seconds (BFD, preprocessing, cuts and HiGHS).
+    #[arg(long, default_value_t = 15.0)]
     time: f64,
+    /// HiGHS threads.
+    #[arg(long, default_value_t = 1)]
     threads: u32,
-    tabu_s: Option<f64>,
+    /// The warm start: `bfd`, or `tabu:S` (S seconds of tabu search).
+    #[arg(long, default_value = "bfd", value_parser = warm)]
+    warm: Warm,
+    /// Raw HiGHS options, `name=value,...`.
+    #[arg(long, value_delimiter = ',', value_parser = key_value)]
     highs: Vec<(String, String)>,
-    cpu_budget: bool,
+    /// What the limit counts: wall-clock or CPU seconds of this process.
+    #[arg(long, value_enum, default_value_t = Budget::Wall)]
+    budget: Budget,
+    /// Passed by `cargo bench`; ignored.
+    #[arg(long, hide = true)]
+    bench: bool,
 }
 
-fn opts() -> Opts {
-    let mut o = Opts {
-        sizes: vec![5, 10, 15, 20, 25, 30, 40],
-        trips: 10,
-        seeds: None,
-        time: 15.0,
-        threads: 1,
-        tabu_s: None,
-        highs: Vec::new(),
-        cpu_budget: false,
-    };
-    let args: Vec<String> = std::env::args()
-        .skip(1)
-        .filter(|a| a != "--bench")
-        .collect();
-    let mut i = 0;
-    while i < args.len() {
-        let next = args.get(i + 1).cloned().unwrap_or_default();
-        match args[i].as_str() {
-            "--sizes" => o.sizes = next.split(',').filter_map(|s| s.parse().ok()).collect(),
-            "--trips" => o.trips = next.parse().unwrap_or(o.trips),
-            "--time" => o.time = next.parse().unwrap_or(o.time),
-            "--budget" => o.cpu_budget = next == "cpu",
-            "--seeds" => o.seeds = Some(next.split(',').filter_map(|s| s.parse().ok()).collect()),
-            "--threads" => o.threads = next.parse().unwrap_or(o.threads),
-            "--warm" => {
-                o.tabu_s = next
-                    .strip_prefix("tabu:")
-                    .and_then(|s| s.parse().ok())
-                    .or_else(|| (next == "tabu").then_some(3.0))
-            }
-            "--highs" => o.highs.extend(next.split(',').filter_map(|kv| {
-                kv.split_once('=')
-                    .map(|(k, v)| (k.to_string(), v.to_string()))
-            })),
-            other => eprintln!("ignored argument {other:?}"),
-        }
-        i += 2;
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Budget {
+    Wall,
+    Cpu,
+}
+
+/// Seconds of tabu search for the warm start; `None`: BFD.
+#[derive(Clone, Copy)]
+struct Warm(Option<f64>);
+
+/// `bfd` → BFD; `tabu` → 3 s of tabu; `tabu:S` → S s.
+fn warm(s: &str) -> Result<Warm, String> {
+    match s {
+        "bfd" => Ok(Warm(None)),
+        "tabu" => Ok(Warm(Some(3.0))),
+        _ => s
+            .strip_prefix("tabu:")
+            .and_then(|t| t.parse().ok())
+            .map(|t| Warm(Some(t)))
+            .ok_or_else(|| format!("expected bfd, tabu or tabu:SECONDS, got {s:?}")),
     }
-    o
+}
+
+fn key_value(s: &str) -> Result<(String, String), String> {
+    s.split_once('=')
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .ok_or_else(|| format!("expected name=value, got {s:?}"))
 }
 
 /// CPU seconds of this process so far (user + system, all threads).
@@ -120,14 +129,16 @@ struct Row {
 }
 
 fn main() {
-    let o = opts();
+    let o = Opts::parse();
+    let cpu_budget = o.budget == Budget::Cpu;
     let uptime = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
         "MIP benchmark: limit {} s ({}), {} HiGHS thread(s), warm start {}, {} trips per size, HiGHS options {:?}; load at start: {}",
         o.time,
-        if o.cpu_budget { "CPU" } else { "wall" },
+        if cpu_budget { "CPU" } else { "wall" },
         o.threads,
-        o.tabu_s
+        o.warm
+            .0
             .map_or("BFD".to_string(), |s| format!("tabu {s} s")),
         o.trips,
         o.highs,
@@ -152,18 +163,18 @@ fn main() {
             };
             let (started, cpu0) = (Instant::now(), cpu_s());
             let mut warm = bfd::bfd_route(&inst);
-            if let Some(s) = o.tabu_s {
+            if let Some(s) = o.warm.0 {
                 let mut ctx =
                     Context::new(StopRule::time(Duration::from_secs_f64(s)), 1, &NoProgress);
                 warm = evplan::solve::tabu::Tabu::default()
                     .improve(&inst, &mut ctx, warm)
                     .route;
             }
-            let wall_limit = if o.cpu_budget { 6.0 * o.time } else { o.time };
+            let wall_limit = if cpu_budget { 6.0 * o.time } else { o.time };
             let left = Duration::from_secs_f64(wall_limit).saturating_sub(started.elapsed());
             let ctx = Context::new(StopRule::time(left), 1, &NoProgress);
             let done = Arc::new(AtomicBool::new(false));
-            let watcher = o.cpu_budget.then(|| {
+            let watcher = cpu_budget.then(|| {
                 let (cancel, done, limit) = (ctx.cancel.clone(), done.clone(), o.time);
                 std::thread::spawn(move || {
                     while !done.load(Ordering::Relaxed) {

@@ -25,6 +25,7 @@
 use std::cell::Cell;
 use std::time::{Duration, Instant};
 
+use clap::{Parser, ValueEnum};
 use evplan::bench::generate::{GenParams, generate};
 use evplan::eval::{PlanMeta, to_plan};
 use evplan::instance::Instance;
@@ -69,56 +70,48 @@ fn print_verified() {
     println!("verifier: {n} feasible plans checked, {f} rejected");
 }
 
-/// Command-line options of the bench.
+/// Speed and quality of the heuristic solvers (docs/heuristics.md).
+#[derive(Parser)]
 struct Opts {
-    mode: String,
+    /// What to run.
+    #[arg(value_enum, default_value_t = Mode::Speed)]
+    mode: Mode,
+    /// Event counts N of the generated trips.
+    #[arg(long, value_delimiter = ',', default_value = "30,120")]
     sizes: Vec<usize>,
+    /// Trips per size (seeds 0..trips).
+    #[arg(long, default_value_t = 5)]
     trips: u64,
+    /// Seconds per solver run (quality, inspect, tsptw).
+    #[arg(long, default_value_t = 1.0)]
     time: f64,
+    /// Seconds of each heuristic's reference run (quality).
+    #[arg(long, default_value_t = 10.0)]
     reference: f64,
+    /// The solvers to compare.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "bfd,tabu,alns,aco,auto,paper"
+    )]
     solvers: Vec<String>,
+    /// The Dumas TSPTW instances (tsptw).
+    #[arg(long, default_value = "../shared/benchmarks/tsptw")]
     dir: String,
+    /// Only instance files whose name contains this (tsptw).
+    #[arg(long, default_value = "")]
     filter: String,
+    /// Passed by `cargo bench`; ignored.
+    #[arg(long, hide = true)]
+    bench: bool,
 }
 
-fn opts() -> Opts {
-    let mut o = Opts {
-        mode: "speed".into(),
-        sizes: vec![30, 120],
-        trips: 5,
-        time: 1.0,
-        reference: 10.0,
-        solvers: ["bfd", "tabu", "alns", "aco", "auto", "paper"]
-            .map(String::from)
-            .to_vec(),
-        dir: "../shared/benchmarks/tsptw".into(),
-        filter: String::new(),
-    };
-    let args: Vec<String> = std::env::args()
-        .skip(1)
-        .filter(|a| a != "--bench")
-        .collect();
-    let mut i = 0;
-    while i < args.len() {
-        let next = args.get(i + 1).cloned().unwrap_or_default();
-        match args[i].as_str() {
-            "--sizes" => o.sizes = next.split(',').filter_map(|s| s.parse().ok()).collect(),
-            "--trips" => o.trips = next.parse().unwrap_or(o.trips),
-            "--time" => o.time = next.parse().unwrap_or(o.time),
-            "--reference" => o.reference = next.parse().unwrap_or(o.reference),
-            "--solvers" => o.solvers = next.split(',').map(String::from).collect(),
-            "--dir" => o.dir = next,
-            "--filter" => o.filter = next,
-            m if !m.starts_with("--") => {
-                o.mode = m.to_string();
-                i += 1;
-                continue;
-            }
-            _ => {}
-        }
-        i += 2;
-    }
-    o
+#[derive(Clone, Copy, ValueEnum)]
+enum Mode {
+    Speed,
+    Quality,
+    Inspect,
+    Tsptw,
 }
 
 fn instance(n: usize, seed: u64) -> (Trip, Instance) {
@@ -451,12 +444,12 @@ fn tsptw(o: &Opts) {
 }
 
 fn main() {
-    let o = opts();
-    match o.mode.as_str() {
-        "quality" => quality(&o),
-        "inspect" => inspect(&o),
-        "tsptw" => tsptw(&o),
-        _ => speed(&o),
+    let o = Opts::parse();
+    match o.mode {
+        Mode::Quality => quality(&o),
+        Mode::Inspect => inspect(&o),
+        Mode::Tsptw => tsptw(&o),
+        Mode::Speed => speed(&o),
     }
     print_verified();
 }
