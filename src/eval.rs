@@ -6,7 +6,7 @@
 //! allocation. The true objective [`Cost::objective`] is kept apart from the
 //! penalised cost the search uses ([`Cost::penalised`], STYLE habit 7).
 
-mod charging;
+pub(crate) mod charging;
 mod report;
 mod schedule;
 mod segment;

@@ -12,21 +12,82 @@
 //!    session breaks ties).
 
 use super::{Cost, KM_EPS, Stop, Visit, evaluate, simulate};
-use crate::instance::Instance;
+use crate::instance::{Instance, Secs};
 
 /// An extra stop must be able to add this share of the capacity (DESIGN §6).
 pub const MIN_EXTRA_SHARE: f64 = 0.10;
 
+/// What the planner needs of one stop's schedule without charging there:
+/// seconds from arrival to departure and the range on arrival.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Seen {
+    pub stay_s: Secs,
+    pub range_km: f64,
+}
+
+impl From<&Visit> for Seen {
+    fn from(v: &Visit) -> Seen {
+        Seen {
+            stay_s: v.depart - v.arrive,
+            range_km: v.range_km,
+        }
+    }
+}
+
 /// Range a stop could gain and the seconds it costs, from a schedule without
 /// charging there.
-fn estimate(inst: &Instance, s: &Stop, v: &Visit) -> (f64, f64) {
+fn estimate(inst: &Instance, s: &Stop, v: Seen) -> (f64, f64) {
     let l = s.loc as usize;
     let walk = inst.walk_s[l];
-    let plugged = (v.depart - v.arrive + 2 * walk) as f64;
+    let plugged = (v.stay_s + 2 * walk) as f64;
     let gain = (inst.kmax - v.range_km.max(inst.kmin))
         .min(inst.rate[l] * plugged)
         .max(0.0);
     (gain, (2 * walk + 60) as f64)
+}
+
+/// Step 1's choice: among the stops before `upto` not yet tried, the one
+/// that gains the most range per second lost.
+pub(crate) fn best_before(
+    inst: &Instance,
+    route: &[Stop],
+    tried: &[bool],
+    upto: usize,
+    seen: impl Fn(usize) -> Seen,
+) -> Option<usize> {
+    let mut best: Option<(usize, f64)> = None;
+    for j in 0..upto.min(route.len()) {
+        let s = &route[j];
+        if s.charge || tried[j] || !inst.can_charge(s.loc as usize) {
+            continue;
+        }
+        let (gain, lost) = estimate(inst, s, seen(j));
+        let ratio = gain / lost;
+        if gain > KM_EPS && best.is_none_or(|(_, r)| ratio > r) {
+            best = Some((j, ratio));
+        }
+    }
+    best.map(|b| b.0)
+}
+
+/// Step 2's candidates, best first: stops not charging that could add at
+/// least [`MIN_EXTRA_SHARE`] of the capacity.
+pub(crate) fn extra_ranking(
+    inst: &Instance,
+    route: &[Stop],
+    seen: impl Fn(usize) -> Seen,
+) -> Vec<usize> {
+    let mut ranked: Vec<(usize, f64)> = route
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.charge && inst.can_charge(s.loc as usize))
+        .filter_map(|(j, s)| {
+            let (gain, lost) = estimate(inst, s, seen(j));
+            (gain >= MIN_EXTRA_SHARE * inst.kmax).then_some((j, gain / lost))
+        })
+        .collect();
+    ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    ranked.into_iter().map(|r| r.0).collect()
 }
 
 /// Sets the charge flags of `route` by the greedy rule and returns its cost.
@@ -43,19 +104,10 @@ pub fn plan_charging(inst: &Instance, route: &mut [Stop], scratch: &mut Vec<Visi
             .iter()
             .position(|v| v.short_km > KM_EPS)
             .unwrap_or(route.len());
-        let mut best: Option<(usize, f64)> = None;
-        for j in 0..first_short.min(route.len()) {
-            let s = &route[j];
-            if s.charge || tried[j] || !inst.can_charge(s.loc as usize) {
-                continue;
-            }
-            let (gain, lost) = estimate(inst, s, &scratch[j]);
-            let ratio = gain / lost;
-            if gain > KM_EPS && best.is_none_or(|(_, r)| ratio > r) {
-                best = Some((j, ratio));
-            }
-        }
-        let Some((j, _)) = best else { break };
+        let Some(j) = best_before(inst, route, &tried, first_short, |j| (&scratch[j]).into())
+        else {
+            break;
+        };
         tried[j] = true;
         route[j].charge = true;
         let next = evaluate(inst, route);
@@ -67,17 +119,7 @@ pub fn plan_charging(inst: &Instance, route: &mut [Stop], scratch: &mut Vec<Visi
     }
 
     if inst.weights.charge > 0.0 {
-        let mut ranked: Vec<(usize, f64)> = route
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| !s.charge && inst.can_charge(s.loc as usize))
-            .filter_map(|(j, s)| {
-                let (gain, lost) = estimate(inst, s, &scratch[j]);
-                (gain >= MIN_EXTRA_SHARE * inst.kmax).then_some((j, gain / lost))
-            })
-            .collect();
-        ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        for (j, _) in ranked {
+        for j in extra_ranking(inst, route, |j| (&scratch[j]).into()) {
             route[j].charge = true;
             let next = evaluate(inst, route);
             if next.penalised() < cost.penalised() - 1e-12 {

@@ -268,24 +268,10 @@ impl Summary {
             }
         };
         let g = if charging { gain.max(0.0) } else { 0.0 };
-        let (kmin, kmax) = (inst.kmin, inst.kmax);
-        let f = if kmax - g >= kmin {
-            Clamp {
-                lo: g - kmax,
-                hi: -kmin,
-                d: -g,
-            }
-        } else {
-            Clamp {
-                lo: -kmin,
-                hi: -kmin,
-                d: kmin - kmax,
-            }
-        };
         Summary {
             time,
             close,
-            range: Seg { f, pen: 0.0 },
+            range: Seg::gaining(inst, g),
             km: 0.0,
             charges: u32::from(charging),
             first: s.loc,
@@ -339,6 +325,28 @@ impl Summary {
         };
         c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
         c
+    }
+}
+
+impl Seg<f64> {
+    /// The range map (on −k) of a stop that gains `g` km: up by `g`, capped
+    /// at a full battery, no shortfall.
+    pub(crate) fn gaining(inst: &Instance, g: f64) -> Seg<f64> {
+        let (kmin, kmax) = (inst.kmin, inst.kmax);
+        let f = if kmax - g >= kmin {
+            Clamp {
+                lo: g - kmax,
+                hi: -kmin,
+                d: -g,
+            }
+        } else {
+            Clamp {
+                lo: -kmin,
+                hi: -kmin,
+                d: kmin - kmax,
+            }
+        };
+        Seg { f, pen: 0.0 }
     }
 }
 

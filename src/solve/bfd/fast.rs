@@ -18,12 +18,8 @@
 //! [`plan_charging`] is `eval::plan_charging` on top of the cache: the same
 //! rules in the same order (a unit test checks they agree).
 
-use crate::eval::{Clamp, Cost, KM_EPS, Pass, Seg, Stop, Summary, Visit, evaluate, objective};
+use crate::eval::{Cost, KM_EPS, Pass, Seg, Stop, Summary, Visit, charging, evaluate, objective};
 use crate::instance::{Instance, Kind, Secs};
-
-/// An extra charging stop must be able to add this share of the capacity
-/// (DESIGN §6; the same value as `eval::plan_charging` uses).
-const MIN_EXTRA_SHARE: f64 = 0.10;
 
 /// Two penalised costs closer than this (relative) are compared exactly.
 const CONFIRM_REL: f64 = 1e-9;
@@ -156,21 +152,7 @@ impl Cache {
         } else {
             0.0
         };
-        let (kmin, kmax) = (inst.kmin, inst.kmax);
-        let f = if kmax - g >= kmin {
-            Clamp {
-                lo: g - kmax,
-                hi: -kmin,
-                d: -g,
-            }
-        } else {
-            Clamp {
-                lo: -kmin,
-                hi: -kmin,
-                d: kmin - kmax,
-            }
-        };
-        Seg { f, pen: 0.0 }
+        Seg::gaining(inst, g)
     }
 
     /// The cost of `route[..p] ++ head ++ route[resume..]`, where `route` is
@@ -269,15 +251,13 @@ fn settle(approx: Cost, other: f64, exact: impl FnOnce() -> Cost) -> Cost {
     }
 }
 
-/// Range a stop could gain and the seconds it costs (as `eval::plan_charging`).
-fn estimate(inst: &Instance, s: &Stop, v: &Seen) -> (f64, f64) {
-    let l = s.loc as usize;
-    let walk = inst.walk_s[l];
-    let plugged = (v.depart - v.arrive + 2 * walk) as f64;
-    let gain = (inst.kmax - v.range_km.max(inst.kmin))
-        .min(inst.rate[l] * plugged)
-        .max(0.0);
-    (gain, (2 * walk + 60) as f64)
+impl From<&Seen> for charging::Seen {
+    fn from(v: &Seen) -> charging::Seen {
+        charging::Seen {
+            stay_s: v.depart - v.arrive,
+            range_km: v.range_km,
+        }
+    }
 }
 
 /// Flips the charge flag of stop `j` and returns the cost of the result.
@@ -308,19 +288,11 @@ pub fn plan_charging(inst: &Instance, route: &mut [Stop], cache: &mut Cache) -> 
                 .iter()
                 .position(|v| v.short_km > KM_EPS)
                 .unwrap_or(n - scan_from);
-        let mut best: Option<(usize, f64)> = None;
-        for j in 0..first_short.min(n) {
-            let s = &route[j];
-            if s.charge || tried[j] || !inst.can_charge(s.loc as usize) {
-                continue;
-            }
-            let (gain, lost) = estimate(inst, s, &cache.seen[j]);
-            let ratio = gain / lost;
-            if gain > KM_EPS && best.is_none_or(|(_, r)| ratio > r) {
-                best = Some((j, ratio));
-            }
-        }
-        let Some((j, _)) = best else { break };
+        let upto = first_short.min(n);
+        let Some(j) = charging::best_before(inst, route, &tried, upto, |j| (&cache.seen[j]).into())
+        else {
+            break;
+        };
         tried[j] = true;
         let next = flip(inst, route, cache, j, cost.penalised());
         // The shortfall test is confirmed exactly too when it is close.
@@ -339,17 +311,8 @@ pub fn plan_charging(inst: &Instance, route: &mut [Stop], cache: &mut Cache) -> 
     }
 
     if inst.weights.charge > 0.0 {
-        let mut ranked: Vec<(usize, f64)> = route
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| !s.charge && inst.can_charge(s.loc as usize))
-            .filter_map(|(j, s)| {
-                let (gain, lost) = estimate(inst, s, &cache.seen[j]);
-                (gain >= MIN_EXTRA_SHARE * inst.kmax).then_some((j, gain / lost))
-            })
-            .collect();
-        ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        for (j, _) in ranked {
+        let ranked = charging::extra_ranking(inst, route, |j| (&cache.seen[j]).into());
+        for j in ranked {
             let next = flip(inst, route, cache, j, cost.penalised() - 1e-12);
             if next.penalised() < cost.penalised() - 1e-12 {
                 cache.refresh(inst, route, j, false);
