@@ -94,6 +94,40 @@ pub fn write_chart(
     let x = (x0 - pad_x)..(x1 + pad_x);
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
+    if spec.log_y {
+        let lo = pts()
+            .map(|p| p.1)
+            .filter(|&v| v > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let lo = if lo.is_finite() { lo / 1.5 } else { 1e-3 };
+        draw_both(
+            &png,
+            &svg,
+            spec,
+            series,
+            x,
+            (lo..(y1.max(lo) * 1.5)).log_scale(),
+        )?;
+    } else {
+        let pad_y = ((y1 - y0) * 0.08).max(0.005);
+        draw_both(&png, &svg, spec, series, x, (y0 - pad_y)..(y1 + pad_y))?;
+    }
+    Ok(vec![png, svg])
+}
+
+/// Draws the same chart as PNG and as SVG.
+fn draw_both<Y>(
+    png: &Path,
+    svg: &Path,
+    spec: &ChartSpec,
+    series: &[Series],
+    x: std::ops::Range<f64>,
+    y: Y,
+) -> Result<(), ChartError>
+where
+    Y: plotters::coord::ranged1d::AsRangedCoord<Value = f64> + Clone,
+    Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
     let err = |path: &Path| {
         let path = path.to_path_buf();
         move |e: String| ChartError::Draw {
@@ -101,50 +135,22 @@ pub fn write_chart(
             message: e,
         }
     };
-    if spec.log_y {
-        let lo = pts()
-            .map(|p| p.1)
-            .filter(|&v| v > 0.0)
-            .fold(f64::INFINITY, f64::min);
-        let lo = if lo.is_finite() { lo / 1.5 } else { 1e-3 };
-        let y = (lo..(y1.max(lo) * 1.5)).log_scale();
-        draw(
-            BitMapBackend::new(&png, SIZE).into_drawing_area(),
-            spec,
-            series,
-            x.clone(),
-            y.clone(),
-        )
-        .map_err(err(&png))?;
-        draw(
-            SVGBackend::new(&svg, SIZE).into_drawing_area(),
-            spec,
-            series,
-            x,
-            y,
-        )
-        .map_err(err(&svg))?;
-    } else {
-        let pad_y = ((y1 - y0) * 0.08).max(0.005);
-        let y = (y0 - pad_y)..(y1 + pad_y);
-        draw(
-            BitMapBackend::new(&png, SIZE).into_drawing_area(),
-            spec,
-            series,
-            x.clone(),
-            y.clone(),
-        )
-        .map_err(err(&png))?;
-        draw(
-            SVGBackend::new(&svg, SIZE).into_drawing_area(),
-            spec,
-            series,
-            x,
-            y,
-        )
-        .map_err(err(&svg))?;
-    }
-    Ok(vec![png, svg])
+    draw(
+        BitMapBackend::new(png, SIZE).into_drawing_area(),
+        spec,
+        series,
+        x.clone(),
+        y.clone(),
+    )
+    .map_err(err(png))?;
+    draw(
+        SVGBackend::new(svg, SIZE).into_drawing_area(),
+        spec,
+        series,
+        x,
+        y,
+    )
+    .map_err(err(svg))
 }
 
 /// Draws on one backend; `y` is a linear or a log range.
