@@ -30,6 +30,10 @@ pub const UNTITLED: &str = "untitled";
 pub struct Store {
     /// The folder, `<data>/recovery`.
     pub dir: PathBuf,
+    /// The lock files, `<data>/recovery-locks`: `<file name>.lock` is locked
+    /// (exclusively, by the OS: released when the planner ends, however it
+    /// ends) by the planner that writes that recovery file.
+    pub locks: PathBuf,
 }
 
 /// A recovery file that was read.
@@ -190,7 +194,51 @@ impl Store {
     pub fn in_data_dir(data: &Path) -> Store {
         Store {
             dir: data.join("recovery"),
+            locks: data.join("recovery-locks"),
         }
+    }
+
+    /// Claims a recovery file for this planner: an exclusive lock on its
+    /// lock file, held while the returned handle lives. `Ok(None)`: another
+    /// planner holds it.
+    pub fn claim(&self, file: &Path) -> std::io::Result<Option<fs::File>> {
+        fs::create_dir_all(&self.locks)?;
+        let name = file.file_name().unwrap_or_default().to_string_lossy();
+        let lock = fs::File::options()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(self.locks.join(format!("{name}.lock")))?;
+        match lock.try_lock() {
+            Ok(()) => Ok(Some(lock)),
+            Err(fs::TryLockError::WouldBlock) => Ok(None),
+            Err(fs::TryLockError::Error(e)) => Err(e),
+        }
+    }
+
+    /// True when another planner holds `file` (it is writing its edits
+    /// there now): such a file is neither offered nor touched.
+    pub fn in_use(&self, file: &Path) -> bool {
+        matches!(self.claim(file), Ok(None))
+    }
+
+    /// A recovery file of its own for a planner whose trip is open in
+    /// another planner too: `<key>.kept-<n>.toml`, the first free `n` (kept
+    /// files are offered when the trip is opened), with its lock: a
+    /// planner looking for a free name at the same moment skips it.
+    pub fn spare(&self, trip: Option<&Path>) -> std::io::Result<(PathBuf, fs::File)> {
+        fs::create_dir_all(&self.dir)?;
+        let key = key(trip);
+        for n in 1..10_000 {
+            let file = self.dir.join(format!("{key}.kept-{n}.toml"));
+            if file.exists() {
+                continue;
+            }
+            if let Some(lock) = self.claim(&file)? {
+                return Ok((file, lock));
+            }
+        }
+        Err(std::io::Error::other("too many recovery files"))
     }
 
     /// The live recovery file of a trip path.
@@ -201,8 +249,18 @@ impl Store {
     /// Writes the live recovery file of `trip_path`; the file written.
     pub fn write(&self, trip_path: Option<&Path>, trip: &Trip) -> std::io::Result<PathBuf> {
         let file = self.file(trip_path);
-        write_atomic(&file, &render(trip_path, trip), false)?;
+        self.write_to(&file, trip_path, trip)?;
         Ok(file)
+    }
+
+    /// Writes the recovery file `file` (live or spare) of `trip_path`.
+    pub fn write_to(
+        &self,
+        file: &Path,
+        trip_path: Option<&Path>,
+        trip: &Trip,
+    ) -> std::io::Result<()> {
+        write_atomic(file, &render(trip_path, trip), false)
     }
 
     /// The recovery files of a trip (the live one and those kept for later),

@@ -23,6 +23,21 @@ pub(super) struct Recovery {
     error: Option<String>,
     /// More recovery files of the trip to offer after the one shown.
     queue: Vec<Found>,
+    /// The recovery file this session writes for the current trip, with
+    /// its lock (`Store::claim`): the live one, or a spare when another
+    /// planner has the trip open too.
+    claim: Option<Claim>,
+}
+
+/// A recovery file this session holds.
+#[derive(Debug, Clone)]
+struct Claim {
+    /// The trip it belongs to (`None`: new, never saved).
+    trip: Option<PathBuf>,
+    /// The recovery file.
+    file: PathBuf,
+    /// The lock, released when the last clone of it goes.
+    _lock: std::sync::Arc<std::fs::File>,
 }
 
 impl Recovery {
@@ -51,12 +66,54 @@ pub struct RecoveryOffer {
 }
 
 impl App {
-    /// The live recovery file of the current trip, if there is a store.
+    /// The recovery file of the current trip, if there is a store: the one
+    /// this session holds, else the live one.
     pub fn recovery_file(&self) -> Option<PathBuf> {
-        self.recovery
-            .store
-            .as_ref()
-            .map(|s| s.file(self.path.as_deref()))
+        match &self.recovery.claim {
+            Some(c) if c.trip == self.path => Some(c.file.clone()),
+            _ => self
+                .recovery
+                .store
+                .as_ref()
+                .map(|s| s.file(self.path.as_deref())),
+        }
+    }
+
+    /// The file this session's edits of the current trip go to: the live
+    /// recovery file, claimed; if another planner holds it, a spare of this
+    /// session's own (said once). Where locks do not work, the live file.
+    fn recovery_target(&mut self, store: &Store) -> PathBuf {
+        if let Some(c) = &self.recovery.claim
+            && c.trip == self.path
+        {
+            return c.file.clone();
+        }
+        let live = store.file(self.path.as_deref());
+        let claimed = match store.claim(&live) {
+            Ok(Some(lock)) => Some((live.clone(), lock)),
+            Ok(None) => match store.spare(self.path.as_deref()) {
+                Ok((file, lock)) => {
+                    self.warn(format!(
+                        "this trip is open in another planner too: the unsaved edits here go to {}",
+                        file.display()
+                    ));
+                    Some((file, lock))
+                }
+                Err(_) => None,
+            },
+            Err(_) => None,
+        };
+        match claimed {
+            Some((file, lock)) => {
+                self.recovery.claim = Some(Claim {
+                    trip: self.path.clone(),
+                    file: file.clone(),
+                    _lock: std::sync::Arc::new(lock),
+                });
+                file
+            }
+            None => live,
+        }
     }
 
     /// Brings the recovery file in step with the trip: written when there
@@ -74,12 +131,13 @@ impl App {
             }
             return;
         }
-        let target = store.file(self.path.as_deref());
+        let target = self.recovery_target(&store);
         if matches!(&self.recovery.written, Some((f, t)) if *f == target && *t == self.trip) {
             return;
         }
-        match store.write(self.path.as_deref(), &self.trip) {
-            Ok(file) => {
+        match store.write_to(&target, self.path.as_deref(), &self.trip) {
+            Ok(()) => {
+                let file = target;
                 if let Some((old, _)) = self.recovery.written.take()
                     && old != file
                 {
@@ -118,6 +176,7 @@ impl App {
     pub(super) fn leave_recovery(&mut self) {
         self.sync_recovery();
         self.recovery.queue.clear();
+        self.recovery.claim = None;
         if let Some((file, _)) = self.recovery.written.take() {
             self.warn(format!(
                 "the unsaved edits of {} are kept in {}",
@@ -146,6 +205,8 @@ impl App {
             w.cancel();
         }
         self.quit = true;
+        // The session is over: the next planner may take the file.
+        self.recovery.claim = None;
         self.recovery.written.as_ref().map(|(f, _)| f.clone())
     }
 
@@ -163,7 +224,21 @@ impl App {
         let mut offers: Vec<Found> = Vec::new();
         let mut corrupt: Vec<String> = Vec::new();
         let mut older: Vec<String> = Vec::new();
+        let mut busy = 0;
         for c in store.candidates(path.as_deref()) {
+            let ours = self
+                .recovery
+                .claim
+                .as_ref()
+                .is_some_and(|h| h.file == c.file());
+            if ours {
+                continue;
+            }
+            if store.in_use(c.file()) {
+                // Another planner is writing its edits there now.
+                busy += 1;
+                continue;
+            }
             match c {
                 Candidate::Corrupt { file, reason, .. } => {
                     corrupt.push(format!("{}:", file.display()));
@@ -202,6 +277,11 @@ impl App {
                     }
                 }
             }
+        }
+        if busy > 0 {
+            self.say(format!(
+                "this trip is open in another planner: its {busy} recovery file(s) are left to it"
+            ));
         }
         if !older.is_empty() {
             self.say(format!(

@@ -355,3 +355,54 @@ fn a_recovery_file_that_cannot_be_written_is_said_once() {
     );
     assert!(a.dirty(), "the edits themselves are fine");
 }
+
+#[test]
+fn two_planners_on_one_trip_keep_their_edits_apart() {
+    let s = Setup::new();
+    let mut a = s.app();
+    a.update(Action::DeleteEvent);
+    assert!(s.live().exists());
+    let a_file = s.live();
+    // A second planner on the same trip: a's live file is neither offered nor touched.
+    let mut b = s.app();
+    assert!(b.overlay.is_none(), "{:?}", b.overlay);
+    assert!(
+        b.status
+            .as_ref()
+            .is_some_and(|st| st.text.contains("open in another planner")),
+        "{:?}",
+        b.status
+    );
+    assert!(a_file.exists());
+    b.update(Action::DeleteEvent);
+    let spare = b.recovery_file().expect("a recovery file");
+    assert!(
+        spare.to_string_lossy().ends_with(".kept-1.toml"),
+        "{spare:?}"
+    );
+    assert!(spare.exists() && a_file.exists());
+    assert!(
+        b.status
+            .as_ref()
+            .is_some_and(|st| st.text.contains(&spare.display().to_string())),
+        "{:?}",
+        b.status
+    );
+    // a saves: its recovery file goes, b's stays.
+    a.update(Action::Save);
+    assert!(!a_file.exists());
+    assert!(spare.exists());
+    b.update(Action::DeleteEvent);
+    let b_trip = b.trip.clone();
+    assert_ne!(b_trip, a.trip);
+    // A third planner leaves b's file alone while b runs.
+    let c = s.app();
+    assert!(c.overlay.is_none(), "{:?}", c.overlay);
+    drop(c);
+    assert!(spare.exists());
+    // b ends without saving (a crash): its edits are offered next time.
+    drop(b);
+    let d = s.app();
+    assert_eq!(offer(&d).found.trip, b_trip);
+    assert_eq!(offer(&d).found.file, spare);
+}
