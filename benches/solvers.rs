@@ -5,6 +5,7 @@
 //! cargo bench --bench solvers -- speed   [--sizes 30,120] [--trips 5]
 //! cargo bench --bench solvers -- quality [--sizes 120] [--trips 10] [--time 1.0] [--reference 10.0]
 //!                                        [--solvers bfd,tabu,alns,aco,auto,paper]
+//!                                        (variants: auto-mipN, alns-nomip, alns-noexact, alns-slotsN)
 //! cargo bench --bench solvers -- tsptw   [--dir ../shared/benchmarks/tsptw] [--time 1.0] [--filter n20]
 //! ```
 //!
@@ -132,6 +133,14 @@ fn run(name: &str, inst: &Instance, stop: StopRule, seed: u64) -> (solve::Soluti
     } else if name == "alns-nomip" {
         let mut params = solve::alns::AlnsParams::default();
         params.exact.mip_below = 0;
+        Box::new(solve::alns::Alns { params })
+    } else if name == "alns-noexact" {
+        let mut params = solve::alns::AlnsParams::default();
+        params.repair.retain(|r| r.0 != solve::alns::Repair::Exact);
+        Box::new(solve::alns::Alns { params })
+    } else if let Some(k) = name.strip_prefix("alns-slots") {
+        let mut params = solve::alns::AlnsParams::default();
+        params.exact.slots = k.parse().expect("alns-slotsN");
         Box::new(solve::alns::Alns { params })
     } else if name == "paper" {
         Box::new(solve::hybrid::Hybrid {
