@@ -117,6 +117,7 @@ fn bfd_finds_a_feasible_plan_for_almost_every_generated_trip() {
         "only {total} of 300 generated trips got a feasible BFD plan"
     );
     let tight = feasible_count(120, 0.9, 0.5, 100);
+    eprintln!("feasible BFD plans: {total} of 300 default trips, {tight} of 100 tight ones");
     assert!(
         tight >= 96,
         "only {tight} of 100 trips with many fixed events got a feasible BFD plan"

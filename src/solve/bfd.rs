@@ -9,9 +9,10 @@
 //! for a later one), a deterministic *relocate descent* follows: each event
 //! in turn is taken out and put back at its best position and candidate,
 //! kept when the penalised cost drops, until a sweep changes nothing or the
-//! plan is feasible; if that fails too, the whole insertion is run again
-//! with the tightest windows first. A feasible BFD plan is returned
-//! untouched.
+//! plan is feasible; then charging sessions are moved, and two events near
+//! the first late stop are relocated together; if that fails too, the
+//! whole insertion is run again with the tightest windows first. A feasible
+//! BFD plan is returned untouched.
 //!
 //! Every candidate position is judged by the exact incremental evaluation
 //! of [`fast`] (the forward pass resumed just before the change and stopped
@@ -232,8 +233,62 @@ fn insert_all(inst: &Instance, flexible: &[usize]) -> Vec<Stop> {
             cache.build(inst, &route);
             move_charges(inst, &mut route, &mut cache);
         }
+        if !evaluate(inst, &route).feasible() {
+            relocate_pairs(inst, &mut route, &mut cache);
+        }
     }
     route
+}
+
+/// Stops before the first late stop whose event [`relocate_pairs`] moves.
+pub const PAIR_BEFORE: usize = 8;
+/// Stops around the first late stop whose event it moves as the second.
+pub const PAIR_AROUND: usize = 15;
+
+/// The repair step after [`move_charges`]: when the route is still late
+/// somewhere, two events near the first late stop (one of the
+/// [`PAIR_BEFORE`] stops before it, one within [`PAIR_AROUND`] of it) are
+/// taken out together and put back at their best positions, in both orders;
+/// the best result is kept when the penalised cost drops, until nothing
+/// improves. One event moved at a time (the relocate descent) cannot free a
+/// time window whose only other slot the second event holds.
+fn relocate_pairs(inst: &Instance, route: &mut Vec<Stop>, cache: &mut Cache) {
+    let movable = |s: &Stop| {
+        let ev = s.ev as usize;
+        inst.windows[ev].kind == Kind::Flexible
+    };
+    let mut visits = Vec::with_capacity(route.len() + 1);
+    for _ in 0..REPAIR_SWEEPS {
+        let cost = crate::eval::simulate(inst, route, &mut visits);
+        let Some(late) = visits.iter().position(|v| v.late_s > 0) else {
+            return;
+        };
+        let mut best: Option<(f64, Vec<Stop>)> = None;
+        let firsts = late.saturating_sub(PAIR_BEFORE)..late.min(route.len());
+        let seconds = late.saturating_sub(PAIR_AROUND)..(late + PAIR_AROUND).min(route.len());
+        for i in firsts.filter(|&i| movable(&route[i])) {
+            for j in seconds.clone().filter(|&j| j != i && movable(&route[j])) {
+                let (e1, e2) = (route[i].ev as usize, route[j].ev as usize);
+                for (a, b) in [(e1, e2), (e2, e1)] {
+                    let mut trial: Vec<Stop> = route
+                        .iter()
+                        .copied()
+                        .filter(|s| s.ev as usize != e1 && s.ev as usize != e2)
+                        .collect();
+                    cache.build(inst, &trial);
+                    insert_best(inst, &mut trial, cache, a);
+                    cache.build(inst, &trial);
+                    insert_best(inst, &mut trial, cache, b);
+                    let c = plan_charging(inst, &mut trial, cache).penalised();
+                    if c < cost.penalised() - 1e-9 && best.as_ref().is_none_or(|(bc, _)| c < *bc) {
+                        best = Some((c, trial));
+                    }
+                }
+            }
+        }
+        let Some((_, better)) = best else { return };
+        *route = better;
+    }
 }
 
 /// A charge is moved at most this many stops away in [`move_charges`].
