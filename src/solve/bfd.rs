@@ -227,7 +227,9 @@ fn insert_all(inst: &Instance, flexible: &[usize]) -> Vec<Stop> {
         insert_best(inst, &mut route, &cache, ev);
         plan_charging(inst, &mut route, &mut cache);
     }
-    if !cache.cost.feasible() {
+    // A repair cannot make a trip on time that provably cannot be; on the
+    // largest trips its descent would take minutes (docs/benchmarks.md, "Scale").
+    if !cache.cost.feasible() && !super::diagnose::proven_late(inst) {
         repair(inst, &mut route, &mut cache);
         if !evaluate(inst, &route).feasible() {
             cache.build(inst, &route);
@@ -244,6 +246,9 @@ fn insert_all(inst: &Instance, flexible: &[usize]) -> Vec<Stop> {
 pub const PAIR_BEFORE: usize = 8;
 /// Stops around the first late stop whose event it moves as the second.
 pub const PAIR_AROUND: usize = 15;
+/// At most this many rounds of [`relocate_pairs`] (each tries up to
+/// 2 · 8 · 30 pairs; a bound on the time a hopeless large trip costs).
+pub const PAIR_SWEEPS: usize = 4;
 
 /// The repair step after [`move_charges`]: when the route is still late
 /// somewhere, two events near the first late stop (one of the
@@ -258,7 +263,7 @@ fn relocate_pairs(inst: &Instance, route: &mut Vec<Stop>, cache: &mut Cache) {
         inst.windows[ev].kind == Kind::Flexible
     };
     let mut visits = Vec::with_capacity(route.len() + 1);
-    for _ in 0..REPAIR_SWEEPS {
+    for _ in 0..PAIR_SWEEPS {
         let cost = crate::eval::simulate(inst, route, &mut visits);
         let Some(late) = visits.iter().position(|v| v.late_s > 0) else {
             return;

@@ -33,6 +33,17 @@ pub fn diagnose(inst: &Instance) -> Vec<String> {
     out
 }
 
+/// True when the quick checks of time (a time-fixed event out of reach of
+/// the one before, a flexible event that fits no day) prove that no feasible
+/// plan exists. (The range check of [`diagnose`] is left out: on the
+/// largest trips it costs seconds.)
+pub fn proven_late(inst: &Instance) -> bool {
+    let mut out = Vec::new();
+    reachability(inst, &mut out);
+    windows(inst, &mut out);
+    !out.is_empty()
+}
+
 /// The shortest drive between any candidate of `a` and any of `b` (locations).
 fn fastest(inst: &Instance, from: &[usize], to: &[usize]) -> (Secs, f64) {
     let mut best = (Secs::MAX, f64::INFINITY);
@@ -155,20 +166,25 @@ fn least_use(inst: &Instance, from: &[usize], have: f64, relays: &[usize]) -> Ve
     let n = inst.locs.len();
     let mut used = vec![f64::INFINITY; n];
     let mut done = vec![false; n];
+    let (mut relay, mut start) = (vec![false; n], vec![false; n]);
+    for &l in relays {
+        relay[l] = true;
+    }
     for &u in from {
         used[u] = usable - have;
+        start[u] = true;
     }
     while let Some(l) = (0..n)
         .filter(|&l| !done[l] && used[l].is_finite())
         .min_by(|&a, &b| used[a].total_cmp(&used[b]))
     {
         done[l] = true;
-        let after = if relays.contains(&l) && inst.can_charge(l) {
+        let after = if relay[l] && inst.can_charge(l) {
             0.0
         } else {
             used[l]
         };
-        if !relays.contains(&l) && !from.contains(&l) {
+        if !relay[l] && !start[l] {
             continue; // a target: no further hops from it
         }
         for (m, best) in used.iter_mut().enumerate() {
