@@ -177,7 +177,10 @@ pub fn bfd_route(inst: &Instance) -> Vec<Stop> {
         .filter(|&i| inst.windows[i].kind == Kind::Flexible)
         .collect();
     flexible.sort_by_key(|&i| (std::cmp::Reverse(inst.windows[i].dur), i));
-    let route = insert_all(inst, &flexible);
+    // A repair cannot make a trip on time that provably cannot be; on the
+    // largest trips its descent would take minutes (docs/benchmarks.md, "Scale").
+    let repairable = !super::diagnose::proven_late(inst);
+    let route = insert_all(inst, &flexible, repairable);
     let cost = evaluate(inst, &route);
     if cost.feasible() {
         return route;
@@ -186,7 +189,7 @@ pub fn bfd_route(inst: &Instance) -> Vec<Stop> {
         let w = &inst.windows[i];
         (w.close.saturating_sub(w.open), std::cmp::Reverse(w.dur), i)
     });
-    let other = insert_all(inst, &flexible);
+    let other = insert_all(inst, &flexible, repairable);
     if evaluate(inst, &other).penalised() < cost.penalised() {
         other
     } else {
@@ -196,7 +199,7 @@ pub fn bfd_route(inst: &Instance) -> Vec<Stop> {
 
 /// The skeleton, then the flexible events in the given order, each at its
 /// best position; repaired when infeasible.
-fn insert_all(inst: &Instance, flexible: &[usize]) -> Vec<Stop> {
+fn insert_all(inst: &Instance, flexible: &[usize], repairable: bool) -> Vec<Stop> {
     let mut route: Vec<Stop> = Vec::with_capacity(inst.n());
     let mut cache = Cache::default();
     // The skeleton, each event at its best candidate given what came before.
@@ -227,9 +230,7 @@ fn insert_all(inst: &Instance, flexible: &[usize]) -> Vec<Stop> {
         insert_best(inst, &mut route, &cache, ev);
         plan_charging(inst, &mut route, &mut cache);
     }
-    // A repair cannot make a trip on time that provably cannot be; on the
-    // largest trips its descent would take minutes (docs/benchmarks.md, "Scale").
-    if !cache.cost.feasible() && !super::diagnose::proven_late(inst) {
+    if !cache.cost.feasible() && repairable {
         repair(inst, &mut route, &mut cache);
         if !evaluate(inst, &route).feasible() {
             cache.build(inst, &route);
@@ -254,8 +255,8 @@ pub const PAIR_SWEEPS: usize = 4;
 /// somewhere, two events near the first late stop (one of the
 /// [`PAIR_BEFORE`] stops before it, one within [`PAIR_AROUND`] of it) are
 /// taken out together and put back at their best positions, in both orders;
-/// the best result is kept when the penalised cost drops, until nothing
-/// improves. One event moved at a time (the relocate descent) cannot free a
+/// the best result is kept when the penalised cost drops, for at most
+/// [`PAIR_SWEEPS`] rounds. One event moved at a time (the relocate descent) cannot free a
 /// time window whose only other slot the second event holds.
 fn relocate_pairs(inst: &Instance, route: &mut Vec<Stop>, cache: &mut Cache) {
     let movable = |s: &Stop| {
@@ -271,8 +272,13 @@ fn relocate_pairs(inst: &Instance, route: &mut Vec<Stop>, cache: &mut Cache) {
         let mut best: Option<(f64, Vec<Stop>)> = None;
         let firsts = late.saturating_sub(PAIR_BEFORE)..late.min(route.len());
         let seconds = late.saturating_sub(PAIR_AROUND)..(late + PAIR_AROUND).min(route.len());
-        for i in firsts.filter(|&i| movable(&route[i])) {
-            for j in seconds.clone().filter(|&j| j != i && movable(&route[j])) {
+        for i in firsts.clone().filter(|&i| movable(&route[i])) {
+            // A pair both of whose stops are among the firsts is tried once.
+            let seen = |j: usize| j < i && firsts.contains(&j);
+            for j in seconds
+                .clone()
+                .filter(|&j| j != i && !seen(j) && movable(&route[j]))
+            {
                 let (e1, e2) = (route[i].ev as usize, route[j].ev as usize);
                 for (a, b) in [(e1, e2), (e2, e1)] {
                     let mut trial: Vec<Stop> = route
