@@ -6,6 +6,7 @@
 mod bench;
 mod commands;
 mod interop;
+mod matrix;
 mod progress;
 mod text;
 
@@ -42,6 +43,8 @@ pub enum Command {
     },
     /// Plan a trip and print the plan.
     Solve(SolveArgs),
+    /// Write the trip with its travel matrix fetched from a routing engine.
+    Matrix(matrix::MatrixArgs),
     /// Check a plan JSON against its trip, independently of the solvers.
     Verify {
         /// The trip file (TOML).
@@ -180,6 +183,7 @@ pub fn run() -> i32 {
         Some(Command::Check { trip }) => commands::check(&trip),
         Some(Command::Bench(args)) => bench::bench(&args),
         Some(Command::Solve(args)) => commands::solve(&args),
+        Some(Command::Matrix(args)) => matrix::matrix(&args),
         Some(Command::Verify { trip, plan }) => commands::verify(&trip, &plan),
         Some(Command::Generate {
             events,

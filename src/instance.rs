@@ -36,6 +36,9 @@ pub enum CompileError {
     /// A trip without events.
     #[error("the trip has no events")]
     NoEvents,
+    /// A trip whose routing engine was not asked yet (`travel::resolve` first).
+    #[error("the trip's routing engine ({0}) was not asked for the travel matrix before planning")]
+    UnresolvedEngine(String),
 }
 
 /// The kind of an event, as the evaluator needs it.
@@ -334,6 +337,7 @@ pub fn compile(trip: &Trip) -> Result<Instance, CompileError> {
                 .collect::<Result<Vec<_>, _>>()?;
             Matrix::explicit(&rows, &m.distance_km, &m.duration_min)
         }
+        Some(Travel::Engine(e)) => return Err(CompileError::UnresolvedEngine(e.url.clone())),
     };
     for (l, p) in locs.iter_mut().zip(&place_of) {
         let place = p.map(|pi| &trip.places[pi]);

@@ -13,6 +13,6 @@ pub mod validate;
 
 pub use event::{Candidate, Event, EventKind, Location, Site};
 pub use trip::{
-    Charger, Coord, End, FORMAT, Place, Preferences, Start, Station, Travel, TravelMatrix, Trip,
-    Vehicle,
+    Charger, Coord, End, EngineKind, EngineSpec, FORMAT, Place, Preferences, Start, Station,
+    Travel, TravelMatrix, Trip, Vehicle,
 };

@@ -2,7 +2,18 @@
 //!
 //! The default is geographic and needs no network: great-circle distance ×
 //! detour, time from cumulative speed bands. An explicit matrix in the trip
-//! file replaces it. Distances are km, times whole seconds.
+//! file replaces it, and a routing engine (Valhalla, OSRM) fills such a
+//! matrix before planning ([`resolve`], through an on-disk [`cache`]).
+//! Distances are km, times whole seconds.
+
+pub mod cache;
+pub mod engine;
+mod http;
+pub mod osrm;
+mod resolve;
+pub mod valhalla;
+
+pub use resolve::{Resolved, client, locations, resolve, resolve_with};
 
 use crate::model::Coord;
 

@@ -11,6 +11,7 @@ use crate::eval::{PlanMeta, to_plan};
 use crate::io;
 use crate::model::Trip;
 use crate::solve::{self, Context, NoProgress, Progress, StopRule};
+use crate::travel::{self, engine::EngineError};
 
 /// Loads a trip, printing its warnings; on error prints every problem.
 pub(super) fn load(path: &Path) -> Result<Trip, i32> {
@@ -28,11 +29,47 @@ pub(super) fn load(path: &Path) -> Result<Trip, i32> {
     }
 }
 
-/// `evplan check TRIP`.
+/// Loads a trip and fetches its routing engine's matrix (through the
+/// cache), so that it can be compiled; notes and errors go to standard error.
+pub(super) fn load_resolved(path: &Path) -> Result<Trip, i32> {
+    let trip = load(path)?;
+    match travel::resolve(&trip) {
+        Ok(r) => {
+            for n in &r.notes {
+                eprintln!("note: {n}");
+            }
+            Ok(r.trip)
+        }
+        Err(e) => {
+            eprintln!("error: {}: {e}", path.display());
+            Err(EXIT_BAD_INPUT)
+        }
+    }
+}
+
+/// `evplan check TRIP`. An engine that cannot be reached (and whose
+/// answers are not all cached) is a warning: the file itself is fine.
 pub fn check(path: &Path) -> i32 {
     let trip = match load(path) {
         Ok(t) => t,
         Err(code) => return code,
+    };
+    let trip = match travel::resolve(&trip) {
+        Ok(r) => {
+            for n in &r.notes {
+                eprintln!("note: {n}");
+            }
+            r.trip
+        }
+        Err(e @ (EngineError::Connect { .. } | EngineError::Timeout { .. })) => {
+            eprintln!("warning: {}: {e}; planning needs the engine (or its cached answers)", path.display());
+            println!("{}: ok as a file; the travel matrix is not checked", path.display());
+            return EXIT_OK;
+        }
+        Err(e) => {
+            eprintln!("error: {}: {e}", path.display());
+            return EXIT_BAD_INPUT;
+        }
     };
     match solve::prepare(&trip) {
         Ok(inst) => {
@@ -64,7 +101,7 @@ pub fn check(path: &Path) -> i32 {
 
 /// `evplan solve TRIP ...`.
 pub fn solve(args: &SolveArgs) -> i32 {
-    let trip = match load(&args.trip) {
+    let trip = match load_resolved(&args.trip) {
         Ok(t) => t,
         Err(code) => return code,
     };
@@ -150,7 +187,7 @@ pub fn solve(args: &SolveArgs) -> i32 {
 
 /// `evplan verify TRIP PLAN.json`.
 pub fn verify(trip_path: &Path, plan_path: &Path) -> i32 {
-    let trip = match load(trip_path) {
+    let trip = match load_resolved(trip_path) {
         Ok(t) => t,
         Err(code) => return code,
     };

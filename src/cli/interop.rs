@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use chrono::{NaiveDate, NaiveDateTime, NaiveTime};
 use chrono_tz::Tz;
 
-use super::commands::load;
+use super::commands::{load, load_resolved};
 use super::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::interop::{self, ImportOptions, Imported, tz};
 use crate::io::{self, plan::PlanJson};
@@ -238,7 +238,7 @@ fn report(imp: &Imported, out: &str) -> i32 {
 
 /// Writes `text` to `path` through a temporary file in the same folder,
 /// keeping an existing file as `<name>.bak`.
-fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
+pub(super) fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
     let mut tmp = path.as_os_str().to_os_string();
     tmp.push(format!(".{}.tmp", std::process::id()));
     let tmp = PathBuf::from(tmp);
@@ -257,7 +257,7 @@ fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
 
 /// The trip and the plan of an export, checked against each other.
 fn trip_and_plan(trip_path: &Path, plan_path: &Path) -> Result<(Trip, PlanJson), i32> {
-    let trip = load(trip_path)?;
+    let trip = load_resolved(trip_path)?;
     let text = fs::read_to_string(plan_path).map_err(|e| {
         eprintln!("error: cannot read {}: {e}", plan_path.display());
         EXIT_BAD_INPUT

@@ -176,7 +176,8 @@ pub(super) struct RawStation {
     pub points: Option<u32>,
 }
 
-/// `[travel]`: `detour`, or `ids` + `distance_km` + `duration_min`.
+/// `[travel]`: `detour`, or `ids` + `distance_km` + `duration_min`, or
+/// `engine` + `url` (+ `profile`, `timeout_s`).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a [travel] table")]
 pub(super) struct RawTravel {
@@ -184,4 +185,8 @@ pub(super) struct RawTravel {
     pub ids: Option<Vec<String>>,
     pub distance_km: Option<Vec<Vec<f64>>>,
     pub duration_min: Option<Vec<Vec<f64>>>,
+    pub engine: Option<String>,
+    pub url: Option<String>,
+    pub profile: Option<String>,
+    pub timeout_s: Option<f64>,
 }

@@ -101,6 +101,17 @@ pub fn to_toml(trip: &Trip) -> String {
             w.kv("distance_km", matrix(&m.distance_km));
             w.kv("duration_min", matrix(&m.duration_min));
         }
+        Some(Travel::Engine(e)) => {
+            w.header("[travel]");
+            w.kv("engine", string(e.kind.as_str()));
+            w.kv("url", string(&e.url));
+            if let Some(p) = &e.profile {
+                w.kv("profile", string(p));
+            }
+            if let Some(t) = e.timeout_s {
+                w.kv("timeout_s", num(t));
+            }
+        }
     }
     w.out
 }

@@ -200,6 +200,74 @@ pub enum Travel {
     },
     /// An explicit matrix that replaces the geographic model.
     Matrix(TravelMatrix),
+    /// A routing engine that the matrix is fetched from before planning
+    /// (`travel::resolve` turns it into [`Travel::Matrix`]).
+    Engine(EngineSpec),
+}
+
+/// The routing engines evplan can ask for a matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineKind {
+    /// Valhalla's `/sources_to_targets`.
+    Valhalla,
+    /// OSRM's `/table/v1`.
+    Osrm,
+}
+
+impl EngineKind {
+    /// Every engine, in the order they are listed to users.
+    pub const ALL: [EngineKind; 2] = [EngineKind::Valhalla, EngineKind::Osrm];
+
+    /// The name used in trip files: `"valhalla"`, `"osrm"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EngineKind::Valhalla => "valhalla",
+            EngineKind::Osrm => "osrm",
+        }
+    }
+
+    /// The engine of this name (exact, lower case).
+    pub fn parse(name: &str) -> Option<EngineKind> {
+        EngineKind::ALL.into_iter().find(|k| k.as_str() == name)
+    }
+
+    /// The car profile: Valhalla's costing `"auto"`, OSRM's `"driving"`.
+    pub fn default_profile(self) -> &'static str {
+        match self {
+            EngineKind::Valhalla => "auto",
+            EngineKind::Osrm => "driving",
+        }
+    }
+}
+
+/// `[travel] engine = .., url = .., profile = .., timeout_s = ..`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EngineSpec {
+    /// Which engine.
+    pub kind: EngineKind,
+    /// Base URL of the server, e.g. `http://127.0.0.1:8002`.
+    pub url: String,
+    /// Valhalla costing or OSRM profile; `None` means the car default.
+    pub profile: Option<String>,
+    /// Timeout of one request, seconds; `None` means the default (30 s).
+    pub timeout_s: Option<f64>,
+}
+
+impl EngineSpec {
+    /// The default timeout of one request, seconds.
+    pub const DEFAULT_TIMEOUT_S: f64 = 30.0;
+
+    /// The profile in use (the written one or the engine's car default).
+    pub fn profile(&self) -> &str {
+        self.profile
+            .as_deref()
+            .unwrap_or(self.kind.default_profile())
+    }
+
+    /// The timeout of one request in use, seconds.
+    pub fn timeout(&self) -> f64 {
+        self.timeout_s.unwrap_or(Self::DEFAULT_TIMEOUT_S)
+    }
 }
 
 /// An explicit distance and duration matrix over location ids.

@@ -12,7 +12,7 @@
 //! |------|---------|
 //! | E001–E009 | reading the file (syntax, unknown field, wrong type, missing field, date-time, duration, location not exactly one, travel both detour and matrix, unknown event kind); see `io` |
 //! | E010 | format version is not [`FORMAT`] |
-//! | E011 | a number is not finite, or negative (or zero) where that is meaningless |
+//! | E011 | a number is not finite, or negative (or zero) where that is meaningless (also `travel.timeout_s`) |
 //! | E012 | a fixed event ends before (or when) it starts |
 //! | E013 | latitude or longitude out of range |
 //! | E014 | reserve at or above the full range |
@@ -42,6 +42,10 @@
 //! | E038 | a station with no charging points |
 //! | E039 | a date-time more than [`MAX_TRIP_DAYS`] days after the start, or a longer duration |
 //! | E040 | more than [`MAX_EVENTS`] events or [`MAX_LOCATIONS`] locations |
+//! | E041 | unknown routing engine (`[travel] engine`); see `io` |
+//! | E042 | a routing engine together with a detour or an explicit matrix; see `io` |
+//! | E043 | an engine URL that cannot be used (not `http://HOST[:PORT][/path]`) |
+//! | E044 | an engine profile that is not a profile name |
 //! | W001 | weights do not sum to 1 (they are scaled to sum 1) |
 //! | W002 | detour below 1 (roads shorter than the great circle) |
 //! | W003 | the range at the start is below the reserve |
@@ -50,12 +54,14 @@ use chrono::{NaiveDateTime, Timelike};
 
 use super::Trip;
 
+mod engine;
 mod ids;
 mod limits;
 mod matrix;
 mod numbers;
 mod times;
 
+pub use engine::url_problem;
 pub use limits::{MAX_EVENTS, MAX_LOCATIONS, MAX_TRIP_DAYS};
 
 /// The file format version this build reads and writes.
@@ -108,6 +114,7 @@ pub fn validate(trip: &Trip) -> Vec<Issue> {
     ids::check(trip, &mut found);
     times::check(trip, &mut found);
     matrix::check(trip, &mut found);
+    engine::check(trip, &mut found);
     found.issues
 }
 

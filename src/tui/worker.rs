@@ -251,7 +251,11 @@ fn solve_one(
     lookup: Lookup,
 ) -> Outcome {
     let started = Instant::now();
-    let inst = match solve::prepare(&request.trip) {
+    let resolved = match crate::travel::resolve(&request.trip) {
+        Ok(r) => r.trip,
+        Err(e) => return Outcome::Failed(format!("cannot get the travel matrix: {e}")),
+    };
+    let inst = match solve::prepare(&resolved) {
         Ok(inst) => inst,
         Err(e) => return Outcome::Failed(format!("cannot plan this trip: {e}")),
     };

@@ -95,6 +95,11 @@ pub(super) enum Roads<'t> {
         /// Row of each id (the first, if an id repeats).
         rows: HashMap<&'t str, usize>,
     },
+    /// A routing engine whose matrix was not fetched: no leg can be checked.
+    Unresolved {
+        /// The engine's URL.
+        url: &'t str,
+    },
 }
 
 impl<'t> Roads<'t> {
@@ -112,6 +117,7 @@ impl<'t> Roads<'t> {
                 }
                 Roads::Matrix { matrix, rows }
             }
+            Some(Travel::Engine(e)) => Roads::Unresolved { url: &e.url },
         }
     }
 
@@ -142,6 +148,9 @@ impl<'t> Roads<'t> {
                 let secs = geo::minutes_to_secs(minutes).ok_or_else(gap)?;
                 Ok(Leg { km, secs })
             }
+            Roads::Unresolved { url } => Err(format!(
+                "no travel matrix: the routing engine at {url} was not asked (resolve the trip first)"
+            )),
         }
     }
 }
