@@ -186,8 +186,8 @@ fn osrm_tables_are_read_in_metres_and_seconds() {
     let r = resolve_with(&trip, &spec, &Osrm::new(&server.url, "driving", 5.0), None).expect("resolved");
     let Some(Travel::Matrix(m)) = &r.trip.travel else { panic!("a matrix") };
     assert_eq!(m.ids, ["hotel", "museum", "lunch"]);
-    assert_eq!(m.distance_km[0][1], 3.1204);
-    assert_eq!(m.distance_km[1][0], 3.3887);
+    assert_eq!(m.distance_km[0][1], 3120.4 / 1000.0);
+    assert_eq!(m.distance_km[1][0], 3388.7 / 1000.0);
     assert!((m.duration_min[1][2] * 60.0 - 268.9).abs() < 1e-9);
     assert_eq!(r.requests, 1);
 }

@@ -20,7 +20,7 @@ pub struct Resolved {
     /// Things the user should know (a damaged cache file, an unreachable
     /// engine whose answers came from the cache).
     pub notes: Vec<String>,
-    /// Ordered pairs of distinct points taken from the cache.
+    /// Ordered pairs of distinct points taken from the cache (not fetched).
     pub cached_pairs: usize,
     /// Ordered pairs fetched from the engine.
     pub fetched_pairs: usize,
@@ -125,16 +125,23 @@ pub fn resolve_with(
         })
         .collect();
     let n = keys.len();
+    // Sources that lack most of their row ask for all of it (one block
+    // over every point); the others only for the targets they lack (a
+    // new location: the old rows ask for one column).
     let mut missing: BTreeMap<Vec<usize>, Vec<usize>> = BTreeMap::new();
-    let mut cached_pairs = 0;
     for i in 0..n {
         let lacks: Vec<usize> = (0..n)
             .filter(|&j| j != i && !rows[i].contains_key(&keys[j]))
             .collect();
-        cached_pairs += n - 1 - lacks.len();
-        if !lacks.is_empty() {
-            missing.entry(lacks).or_default().push(i);
+        if lacks.is_empty() {
+            continue;
         }
+        let key = if 2 * lacks.len() >= n - 1 {
+            (0..n).collect()
+        } else {
+            lacks
+        };
+        missing.entry(key).or_default().push(i);
     }
     let mut fetched = Fetched::default();
     if !missing.is_empty() {
@@ -191,7 +198,7 @@ pub fn resolve_with(
     Ok(Resolved {
         trip: out,
         notes,
-        cached_pairs,
+        cached_pairs: (n * n.saturating_sub(1)).saturating_sub(fetched.cells.len()),
         fetched_pairs: fetched.cells.len(),
         requests: fetched.requests,
     })
