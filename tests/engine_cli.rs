@@ -58,10 +58,11 @@ fn a_plan_through_the_engine_equals_the_plan_on_the_written_matrix() {
 
     // The engine stopped: the cached trip still plans, checks and verifies.
     server.stop();
-    let cached = plan(&evplan(&cache, &[&solve[..], &[t]].concat()));
-    assert_eq!(cached, through_engine);
+    let cached_out = evplan(&cache, &[&solve[..], &[t]].concat());
+    assert_eq!(plan(&cached_out), through_engine);
+    assert!(text(&cached_out.stderr).contains("from the cache"), "{}", text(&cached_out.stderr));
     let plan_file = dir.path().join("plan.json");
-    std::fs::write(&plan_file, serde_json::to_string(&cached).expect("json")).expect("write plan");
+    std::fs::write(&plan_file, &cached_out.stdout).expect("write plan");
     let out = evplan(&cache, &["verify", t, plan_file.to_str().expect("utf-8")]);
     assert!(out.status.success(), "{}{}", text(&out.stdout), text(&out.stderr));
     let out = evplan(&cache, &["check", t]);
