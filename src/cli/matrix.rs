@@ -106,8 +106,9 @@ pub fn matrix(args: &MatrixArgs) -> i32 {
         resolved.cached_pairs
     );
     let text = format!(
-        "{}{}",
+        "{}{}{}",
         header(&spec, &args.trip),
+        leading_comments(&args.trip),
         io::to_toml(&resolved.trip)
     );
     match &args.output {
@@ -130,6 +131,22 @@ fn header(spec: &EngineSpec, source: &Path) -> String {
         spec.url,
         spec.profile()
     )
+}
+
+/// The comment block at the top of the source file (its description and
+/// any data attribution), to keep in the written copy.
+fn leading_comments(source: &Path) -> String {
+    let text = std::fs::read_to_string(source).unwrap_or_default();
+    let block: Vec<&str> = text
+        .lines()
+        .take_while(|l| l.trim_start().starts_with('#') || l.trim().is_empty())
+        .filter(|l| !l.trim().is_empty())
+        .collect();
+    if block.is_empty() {
+        String::new()
+    } else {
+        format!("# The source file's notes:\n{}\n\n", block.join("\n"))
+    }
 }
 
 fn write_out(out: &Path, text: &str) -> i32 {
