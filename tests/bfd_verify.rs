@@ -51,6 +51,9 @@ fn bfd_plans_of_the_sample_trips_verify() {
         let path = entry.expect("readable").path();
         if path.extension().is_some_and(|e| e == "toml") {
             let loaded = evplan::io::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            if matches!(loaded.trip.travel, Some(evplan::model::Travel::Engine(_))) {
+                continue; // needs a routing engine; its `-matrix.toml` copy is planned instead
+            }
             assert!(
                 check(&loaded.trip, &path.display().to_string()),
                 "{}: BFD plan infeasible",

@@ -491,6 +491,9 @@ fn sample_trips_solve_to_verified_plans() {
             continue;
         };
         let trip = loaded.trip;
+        if matches!(trip.travel, Some(evplan::model::Travel::Engine(_))) {
+            continue; // needs a routing engine; its `-matrix.toml` copy is planned instead
+        }
         let inst = prepare(&trip).expect("compiles");
         let s = mip(&inst, StopRule::iterations(20_000));
         let what = path.display().to_string();
