@@ -27,7 +27,23 @@ for line in open(path):
         # Monaco and its neighbours, where the extract has roads
         if 43.72 < lat < 43.76 and 7.40 < lon < 7.44:
             pts.append((lat, lon))
-pts = sorted(set(pts))[:n]
+import urllib.request
+pts = sorted(set(pts))
+def table(src, dst):
+    body = json.dumps({"sources": [{"lat": a, "lon": b} for a, b in src],
+                       "targets": [{"lat": a, "lon": b} for a, b in dst],
+                       "costing": "auto", "units": "kilometers"}).encode()
+    r = urllib.request.urlopen(urllib.request.Request(url + "/sources_to_targets", body,
+                               {"Content-Type": "application/json"}))
+    return json.load(r)["sources_to_targets"]
+# Keep the points that can be driven to and from the first one (some snap
+# to roads cut off from the rest, e.g. inside car parks).
+home = pts[0]
+out_ = table([home], pts[1:])[0]
+in_ = [row[0] for row in table(pts[1:], [home])]
+pts = [home] + [p for p, a, b in zip(pts[1:], out_, in_)
+                if a.get("time") is not None and b.get("time") is not None]
+pts = pts[:n]
 assert len(pts) == n, f"only {len(pts)} points"
 print(f'''format = 1
 name = "bench {n}"
@@ -65,5 +81,6 @@ PY
             "$BIN" matrix "$W/trip-$N.toml" -o "$W/out-$N.toml"
         echo "valhalla_service: user+sys $(( ($(server_ticks) - before) * 1000 / $(getconf CLK_TCK) )) ms"
     done
+    echo "cache: $(find "$W/cache" -name '*.row' | wc -l) row files, $(du -sk "$W/cache" | cut -f1) KiB"
 done
 uptime
