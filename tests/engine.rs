@@ -6,7 +6,9 @@ mod server;
 
 use std::cell::Cell as Counter;
 
-use evplan::model::{Coord, EngineSpec, Event, EventKind, Location, Site, Travel, TravelMatrix, Trip};
+use evplan::model::{
+    Coord, EngineSpec, Event, EventKind, Location, Site, Travel, TravelMatrix, Trip,
+};
 use evplan::travel::cache::Cache;
 use evplan::travel::engine::{BlockError, Cell, Engine, EngineError};
 use evplan::travel::valhalla::Valhalla;
@@ -16,7 +18,9 @@ use server::Server;
 /// The Monaco sample with the engine at `url`.
 fn monaco(url: &str) -> (Trip, EngineSpec) {
     let path = server::root().join("sample-trips/monaco.toml");
-    let mut trip = evplan::io::load(&path).expect("the Monaco sample loads").trip;
+    let mut trip = evplan::io::load(&path)
+        .expect("the Monaco sample loads")
+        .trip;
     let Some(Travel::Engine(spec)) = &mut trip.travel else {
         panic!("the Monaco sample names an engine");
     };
@@ -53,15 +57,23 @@ fn engine_answer(url: &str, points: &[Coord]) -> Vec<Vec<(f64, f64)>> {
             row.as_array()
                 .expect("row")
                 .iter()
-                .map(|e| (e["distance"].as_f64().expect("km"), e["time"].as_f64().expect("s")))
+                .map(|e| {
+                    (
+                        e["distance"].as_f64().expect("km"),
+                        e["time"].as_f64().expect("s"),
+                    )
+                })
                 .collect()
         })
         .collect()
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)] // i, j index three tables alike
 fn the_matrix_is_the_engines_own_answer_and_keeps_asymmetry() {
-    let Some(server) = Server::start() else { return };
+    let Some(server) = Server::start() else {
+        return;
+    };
     let (trip, spec) = monaco(&server.url);
     let cache_dir = tempfile::tempdir().expect("temp dir");
     let cache = Cache::at(cache_dir.path());
@@ -69,7 +81,10 @@ fn the_matrix_is_the_engines_own_answer_and_keeps_asymmetry() {
     let r = resolve_with(&trip, &spec, &engine, Some(&cache)).expect("resolved");
     let m = matrix(&r.trip);
     let locs = locations(&trip);
-    assert_eq!(m.ids, locs.iter().map(|(id, _)| id.clone()).collect::<Vec<_>>());
+    assert_eq!(
+        m.ids,
+        locs.iter().map(|(id, _)| id.clone()).collect::<Vec<_>>()
+    );
     let points: Vec<Coord> = locs.iter().map(|(_, c)| *c).collect();
     let own = engine_answer(&server.url, &points);
     let n = points.len();
@@ -78,13 +93,21 @@ fn the_matrix_is_the_engines_own_answer_and_keeps_asymmetry() {
         for j in 0..n {
             let (km, s) = if i == j { (0.0, 0.0) } else { own[i][j] };
             assert_eq!(m.distance_km[i][j], km, "{} → {}", m.ids[i], m.ids[j]);
-            assert!((m.duration_min[i][j] * 60.0 - s).abs() < 1e-9, "{} → {}", m.ids[i], m.ids[j]);
+            assert!(
+                (m.duration_min[i][j] * 60.0 - s).abs() < 1e-9,
+                "{} → {}",
+                m.ids[i],
+                m.ids[j]
+            );
             if (m.distance_km[i][j] - m.distance_km[j][i]).abs() > 0.05 {
                 asymmetric += 1;
             }
         }
     }
-    assert!(asymmetric > 0, "one-way streets make some legs longer one way");
+    assert!(
+        asymmetric > 0,
+        "one-way streets make some legs longer one way"
+    );
     assert_eq!(r.fetched_pairs, n * (n - 1));
     assert_eq!(r.cached_pairs, 0);
     // The second time everything comes from the cache.
@@ -104,12 +127,16 @@ fn a_small_pairs_limit_is_read_from_the_400_and_the_blocks_assemble() {
     let (trip, spec) = monaco(&small.url);
     let chunked = resolve_with(&trip, &spec, &Valhalla::new(&small.url, "auto", 30.0), None)
         .expect("chunked");
-    let whole = resolve_with(&trip, &spec, &Valhalla::new(&big.url, "auto", 30.0), None)
-        .expect("whole");
+    let whole =
+        resolve_with(&trip, &spec, &Valhalla::new(&big.url, "auto", 30.0), None).expect("whole");
     assert_eq!(matrix(&chunked.trip), matrix(&whole.trip));
     let n = locations(&trip).len();
     // One refused request, then blocks of at most 7 pairs.
-    assert!(chunked.requests > n * (n - 1) / 7, "{} requests", chunked.requests);
+    assert!(
+        chunked.requests > n * (n - 1) / 7,
+        "{} requests",
+        chunked.requests
+    );
     assert_eq!(whole.requests, 1);
 }
 
@@ -146,7 +173,9 @@ impl Engine for KilledAfter<'_> {
 
 #[test]
 fn an_engine_killed_mid_run_fails_cleanly_and_keeps_what_it_answered() {
-    let Some(mut server) = Server::start() else { return };
+    let Some(mut server) = Server::start() else {
+        return;
+    };
     let (trip, spec) = monaco(&server.url);
     let url = server.url.clone();
     let cache_dir = tempfile::tempdir().expect("temp dir");
@@ -162,9 +191,16 @@ fn an_engine_killed_mid_run_fails_cleanly_and_keeps_what_it_answered() {
     drop(killed);
     // The answered blocks are cached: the engine restarted at the same URL
     // is asked only for the rest.
-    let Some(_again) = Server::start_on(server.port(), |_| {}) else { return };
-    let r = resolve_with(&trip, &spec, &Valhalla::new(&url, "auto", 30.0), Some(&cache))
-        .expect("resolved");
+    let Some(_again) = Server::start_on(server.port(), |_| {}) else {
+        return;
+    };
+    let r = resolve_with(
+        &trip,
+        &spec,
+        &Valhalla::new(&url, "auto", 30.0),
+        Some(&cache),
+    )
+    .expect("resolved");
     let n = locations(&trip).len();
     assert_eq!(r.fetched_pairs + r.cached_pairs, n * (n - 1));
     assert!(r.cached_pairs > 0, "{} cached", r.cached_pairs);
@@ -173,7 +209,9 @@ fn an_engine_killed_mid_run_fails_cleanly_and_keeps_what_it_answered() {
 
 #[test]
 fn a_point_in_the_sea_is_named() {
-    let Some(server) = Server::start() else { return };
+    let Some(server) = Server::start() else {
+        return;
+    };
     let (mut trip, spec) = monaco(&server.url);
     trip.events.push(Event {
         id: "boat-trip".to_string(),
@@ -182,11 +220,19 @@ fn a_point_in_the_sea_is_named() {
             duration: chrono::TimeDelta::minutes(30),
             earliest: None,
             latest: None,
-            location: Location::Site(Site::Coord(Coord { lat: 43.3, lon: 7.45 })),
+            location: Location::Site(Site::Coord(Coord {
+                lat: 43.3,
+                lon: 7.45,
+            })),
         },
     });
-    let err = resolve_with(&trip, &spec, &Valhalla::new(&server.url, "auto", 30.0), None)
-        .expect_err("no road to the sea");
+    let err = resolve_with(
+        &trip,
+        &spec,
+        &Valhalla::new(&server.url, "auto", 30.0),
+        None,
+    )
+    .expect_err("no road to the sea");
     match &err {
         EngineError::NoRoute { from, to, .. } => {
             assert!(from == "boat-trip" || to == "boat-trip", "{err}");
@@ -197,7 +243,9 @@ fn a_point_in_the_sea_is_named() {
 
 #[test]
 fn a_cached_trip_solves_with_the_engine_stopped_and_damage_is_refetched() {
-    let Some(mut server) = Server::start() else { return };
+    let Some(mut server) = Server::start() else {
+        return;
+    };
     let (trip, spec) = monaco(&server.url);
     let cache_dir = tempfile::tempdir().expect("temp dir");
     let cache = Cache::at(cache_dir.path());
@@ -207,7 +255,11 @@ fn a_cached_trip_solves_with_the_engine_stopped_and_damage_is_refetched() {
     let cached = resolve_with(&trip, &spec, &engine, Some(&cache)).expect("from the cache");
     assert_eq!(cached.trip, first.trip);
     assert_eq!(cached.fetched_pairs, 0);
-    assert!(cached.notes.iter().any(|n| n.contains("cannot reach")), "{:?}", cached.notes);
+    assert!(
+        cached.notes.iter().any(|n| n.contains("cannot reach")),
+        "{:?}",
+        cached.notes
+    );
     // Damage one row: it is discarded with a note, and with the engine down
     // the trip cannot be resolved (never a half-filled matrix).
     let rows: Vec<_> = walk(cache_dir.path());
@@ -218,12 +270,18 @@ fn a_cached_trip_solves_with_the_engine_stopped_and_damage_is_refetched() {
     assert!(matches!(err, EngineError::Connect { .. }), "{err}");
     // Damage another with a changed digit; with the engine back at the same
     // URL the two damaged rows are fetched again, and only they.
-    let Some(_again) = Server::start_on(server.port(), |_| {}) else { return };
+    let Some(_again) = Server::start_on(server.port(), |_| {}) else {
+        return;
+    };
     let text = std::fs::read_to_string(&rows[1]).expect("row");
     std::fs::write(&rows[1], text.replacen('1', "2", 1)).expect("damage");
     let r = resolve_with(&trip, &spec, &engine, Some(&cache)).expect("resolved");
     assert_eq!(matrix(&r.trip), matrix(&first.trip));
-    assert!(r.notes.iter().any(|n| n.contains("damaged")), "{:?}", r.notes);
+    assert!(
+        r.notes.iter().any(|n| n.contains("damaged")),
+        "{:?}",
+        r.notes
+    );
     assert_eq!(r.fetched_pairs, 2 * (rows.len() - 1));
 }
 

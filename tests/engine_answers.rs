@@ -17,7 +17,9 @@ use evplan::travel::{locations, resolve_with};
 use fake::{Fake, Request, http};
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/engine").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/engine")
+        .join(name)
 }
 
 /// The three-location trip with its engine spec.
@@ -41,12 +43,17 @@ fn valhalla_with(table: impl Fn(usize, &Request) -> Vec<u8> + Send + Sync + 'sta
     }))
 }
 
-fn valhalla_error(table: impl Fn(usize, &Request) -> Vec<u8> + Send + Sync + 'static) -> (EngineError, usize) {
+fn valhalla_error(
+    table: impl Fn(usize, &Request) -> Vec<u8> + Send + Sync + 'static,
+) -> (EngineError, usize) {
     let server = valhalla_with(table);
     let (trip, spec) = three();
     let engine = Valhalla::new(&server.url, "auto", 0.5);
     let err = resolve_with(&trip, &spec, &engine, None).expect_err("a bad answer");
-    assert!(err.to_string().contains(&server.url), "the error names the URL: {err}");
+    assert!(
+        err.to_string().contains(&server.url),
+        "the error names the URL: {err}"
+    );
     (err, server.requests())
 }
 
@@ -73,7 +80,10 @@ fn a_body_cut_before_its_length_is_a_malformed_answer() {
 #[test]
 fn a_table_of_the_wrong_shape_is_a_malformed_answer() {
     let (err, _) = valhalla_error(|_, _| {
-        http(200, r#"{"sources_to_targets":[[{"from_index":0,"to_index":0,"time":1,"distance":1.0}]]}"#)
+        http(
+            200,
+            r#"{"sources_to_targets":[[{"from_index":0,"to_index":0,"time":1,"distance":1.0}]]}"#,
+        )
     });
     assert!(matches!(err, EngineError::Malformed { .. }), "{err}");
 }
@@ -82,7 +92,9 @@ fn a_table_of_the_wrong_shape_is_a_malformed_answer() {
 fn a_500_is_retried_then_reported_with_the_engines_message() {
     let (err, requests) = valhalla_error(|_, _| http(500, r#"{"error":"worker crashed"}"#));
     match &err {
-        EngineError::Status { status, message, .. } => {
+        EngineError::Status {
+            status, message, ..
+        } => {
             assert_eq!(*status, 500);
             assert!(message.contains("worker crashed"), "{err}");
         }
@@ -99,15 +111,24 @@ fn a_500_once_is_survived() {
         }
         // Answer the 3 × 3 table (the client asks one block).
         let v: serde_json::Value = serde_json::from_str(&r.body).expect("request JSON");
-        let (s, t) = (v["sources"].as_array().map_or(0, Vec::len), v["targets"].as_array().map_or(0, Vec::len));
+        let (s, t) = (
+            v["sources"].as_array().map_or(0, Vec::len),
+            v["targets"].as_array().map_or(0, Vec::len),
+        );
         let rows: Vec<Vec<serde_json::Value>> = (0..s)
             .map(|i| (0..t).map(|j| serde_json::json!({"from_index": i, "to_index": j, "time": 60 * (i + j), "distance": (i + 2 * j) as f64})).collect())
             .collect();
-        http(200, &serde_json::json!({"sources_to_targets": rows}).to_string())
+        http(
+            200,
+            &serde_json::json!({"sources_to_targets": rows}).to_string(),
+        )
     });
     let (trip, spec) = three();
-    let r = resolve_with(&trip, &spec, &Valhalla::new(&server.url, "auto", 5.0), None).expect("resolved");
-    let Some(Travel::Matrix(m)) = &r.trip.travel else { panic!("a matrix") };
+    let r = resolve_with(&trip, &spec, &Valhalla::new(&server.url, "auto", 5.0), None)
+        .expect("resolved");
+    let Some(Travel::Matrix(m)) = &r.trip.travel else {
+        panic!("a matrix")
+    };
     assert_eq!(m.distance_km[1][2], 1.0 + 4.0);
     assert_eq!(m.duration_min[2][0], 2.0);
     assert_eq!(server.requests(), 3);
@@ -131,7 +152,8 @@ fn a_refused_connection_names_the_url() {
     };
     let url = format!("http://127.0.0.1:{port}");
     let (trip, spec) = three();
-    let err = resolve_with(&trip, &spec, &Valhalla::new(&url, "auto", 1.0), None).expect_err("refused");
+    let err =
+        resolve_with(&trip, &spec, &Valhalla::new(&url, "auto", 1.0), None).expect_err("refused");
     assert!(matches!(err, EngineError::Connect { .. }), "{err}");
     assert!(err.to_string().contains(&url), "{err}");
 }
@@ -140,21 +162,33 @@ fn a_refused_connection_names_the_url() {
 /// (and `TooBig` above `max_pairs` pairs, like `--max-table-size`).
 fn osrm(max_pairs: usize, null_at: Option<(usize, usize)>) -> Fake {
     let table: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(data("osrm-table.json")).expect("fixture")).expect("JSON");
+        serde_json::from_str(&std::fs::read_to_string(data("osrm-table.json")).expect("fixture"))
+            .expect("JSON");
     let (trip, _) = three();
-    let order: Vec<String> = locations(&trip).iter().map(|(_, c)| format!("{},{}", c.lon, c.lat)).collect();
+    let order: Vec<String> = locations(&trip)
+        .iter()
+        .map(|(_, c)| format!("{},{}", c.lon, c.lat))
+        .collect();
     Fake::serve(Arc::new(move |_, r: &Request| {
         let path = r.line.split_whitespace().nth(1).unwrap_or("");
         let (coords, query) = path
             .strip_prefix("/table/v1/driving/")
             .and_then(|p| p.split_once('?'))
             .unwrap_or(("", ""));
-        let coords: Vec<usize> = coords.split(';').map(|c| order.iter().position(|o| o == c).unwrap_or(99)).collect();
+        let coords: Vec<usize> = coords
+            .split(';')
+            .map(|c| order.iter().position(|o| o == c).unwrap_or(99))
+            .collect();
         let list = |key: &str| -> Vec<usize> {
             query
                 .split('&')
                 .find_map(|kv| kv.strip_prefix(key))
-                .map(|v| v.split(';').filter_map(|i| i.parse::<usize>().ok()).map(|i| coords[i]).collect())
+                .map(|v| {
+                    v.split(';')
+                        .filter_map(|i| i.parse::<usize>().ok())
+                        .map(|i| coords[i])
+                        .collect()
+                })
                 .unwrap_or_default()
         };
         let (src, dst) = (list("sources="), list("destinations="));
@@ -162,13 +196,22 @@ fn osrm(max_pairs: usize, null_at: Option<(usize, usize)>) -> Fake {
             return http(400, r#"{"code":"InvalidOptions","message":"annotations"}"#);
         }
         if src.len() * dst.len() > max_pairs {
-            return http(400, r#"{"code":"TooBig","message":"Too many table coordinates"}"#);
+            return http(
+                400,
+                r#"{"code":"TooBig","message":"Too many table coordinates"}"#,
+            );
         }
         let pick = |name: &str| -> Vec<Vec<serde_json::Value>> {
             src.iter()
                 .map(|&i| {
                     dst.iter()
-                        .map(|&j| if null_at == Some((i, j)) { serde_json::Value::Null } else { table[name][i][j].clone() })
+                        .map(|&j| {
+                            if null_at == Some((i, j)) {
+                                serde_json::Value::Null
+                            } else {
+                                table[name][i][j].clone()
+                            }
+                        })
                         .collect()
                 })
                 .collect()
@@ -183,8 +226,11 @@ fn osrm_tables_are_read_in_metres_and_seconds() {
     let server = osrm(10_000, None);
     let (trip, mut spec) = three();
     spec.url = server.url.clone();
-    let r = resolve_with(&trip, &spec, &Osrm::new(&server.url, "driving", 5.0), None).expect("resolved");
-    let Some(Travel::Matrix(m)) = &r.trip.travel else { panic!("a matrix") };
+    let r = resolve_with(&trip, &spec, &Osrm::new(&server.url, "driving", 5.0), None)
+        .expect("resolved");
+    let Some(Travel::Matrix(m)) = &r.trip.travel else {
+        panic!("a matrix")
+    };
     assert_eq!(m.ids, ["hotel", "museum", "lunch"]);
     assert_eq!(m.distance_km[0][1], 3120.4 / 1000.0);
     assert_eq!(m.distance_km[1][0], 3388.7 / 1000.0);
@@ -196,8 +242,15 @@ fn osrm_tables_are_read_in_metres_and_seconds() {
 fn osrm_too_big_is_rechunked() {
     let server = osrm(2, None);
     let (trip, spec) = three();
-    let whole = resolve_with(&trip, &spec, &Osrm::new(&osrm(10_000, None).url, "driving", 5.0), None).expect("whole");
-    let r = resolve_with(&trip, &spec, &Osrm::new(&server.url, "driving", 5.0), None).expect("chunked");
+    let whole = resolve_with(
+        &trip,
+        &spec,
+        &Osrm::new(&osrm(10_000, None).url, "driving", 5.0),
+        None,
+    )
+    .expect("whole");
+    let r =
+        resolve_with(&trip, &spec, &Osrm::new(&server.url, "driving", 5.0), None).expect("chunked");
     assert_eq!(r.trip, whole.trip);
     assert!(r.requests > 3, "{} requests", r.requests);
 }
@@ -206,9 +259,12 @@ fn osrm_too_big_is_rechunked() {
 fn osrm_no_route_names_both_locations() {
     let server = osrm(10_000, Some((2, 1)));
     let (trip, spec) = three();
-    let err = resolve_with(&trip, &spec, &Osrm::new(&server.url, "driving", 5.0), None).expect_err("no route");
+    let err = resolve_with(&trip, &spec, &Osrm::new(&server.url, "driving", 5.0), None)
+        .expect_err("no route");
     match &err {
-        EngineError::NoRoute { from, to, .. } => assert_eq!((from.as_str(), to.as_str()), ("lunch", "museum")),
+        EngineError::NoRoute { from, to, .. } => {
+            assert_eq!((from.as_str(), to.as_str()), ("lunch", "museum"))
+        }
         other => panic!("expected no route, got {other}"),
     }
 }

@@ -62,8 +62,14 @@ pub fn check(path: &Path) -> i32 {
             r.trip
         }
         Err(e @ (EngineError::Connect { .. } | EngineError::Timeout { .. })) => {
-            eprintln!("warning: {}: {e}; planning needs the engine (or its cached answers)", path.display());
-            println!("{}: ok as a file; the travel matrix is not checked", path.display());
+            eprintln!(
+                "warning: {}: {e}; planning needs the engine (or its cached answers)",
+                path.display()
+            );
+            println!(
+                "{}: ok as a file; the travel matrix is not checked",
+                path.display()
+            );
             return EXIT_OK;
         }
         Err(e) => {

@@ -152,7 +152,10 @@ impl Shelf {
         std::fs::create_dir_all(&self.dir)?;
         let row = Row {
             from: from.to_string(),
-            to: to.iter().map(|(k, c)| (k.clone(), (c.km, c.secs))).collect(),
+            to: to
+                .iter()
+                .map(|(k, c)| (k.clone(), (c.km, c.secs)))
+                .collect(),
         };
         let line = serde_json::to_string(&row).map_err(std::io::Error::other)?;
         let text = format!("{line}\nfnv1a64 {:016x}\n", fnv1a64(line.as_bytes()));
@@ -202,8 +205,16 @@ mod tests {
         let cache = Cache::at(dir.path());
         let shelf = cache.shelf("valhalla", "http://x", "auto", Some("17"));
         let mut to = BTreeMap::new();
-        to.insert("1.0000000,2.0000000".to_string(), Cell { km: 1.5, secs: 90.0 });
-        shelf.store("0.0000000,0.0000000", &to).unwrap_or_else(|e| panic!("{e}"));
+        to.insert(
+            "1.0000000,2.0000000".to_string(),
+            Cell {
+                km: 1.5,
+                secs: 90.0,
+            },
+        );
+        shelf
+            .store("0.0000000,0.0000000", &to)
+            .unwrap_or_else(|e| panic!("{e}"));
         let mut notes = Vec::new();
         assert_eq!(shelf.row("0.0000000,0.0000000", &mut notes), to);
         assert!(notes.is_empty());
@@ -218,7 +229,9 @@ mod tests {
         assert_eq!(notes.len(), 1, "{notes:?}");
         assert!(!path.exists());
         // A new data version starts empty.
-        shelf.store("0.0000000,0.0000000", &to).unwrap_or_else(|e| panic!("{e}"));
+        shelf
+            .store("0.0000000,0.0000000", &to)
+            .unwrap_or_else(|e| panic!("{e}"));
         let newer = cache.shelf("valhalla", "http://x", "auto", Some("18"));
         assert!(newer.row("0.0000000,0.0000000", &mut notes).is_empty());
     }

@@ -22,7 +22,9 @@ pub struct Cell {
 #[derive(Debug, Error)]
 pub enum EngineError {
     /// No TCP connection (refused, unknown host, reset), after the retries.
-    #[error("cannot reach the routing engine at {url}: {reason} (is it running? tried {attempts} times)")]
+    #[error(
+        "cannot reach the routing engine at {url}: {reason} (is it running? tried {attempts} times)"
+    )]
     Connect {
         /// The request URL.
         url: String,
@@ -232,7 +234,10 @@ pub fn fetch(
                     }
                 }
             }
-            Err(BlockError::TooBig { limit: named, message }) => {
+            Err(BlockError::TooBig {
+                limit: named,
+                message,
+            }) => {
                 let smaller = match named {
                     Some(n) if n < block.pairs() => n,
                     _ => block.pairs() / 2,
@@ -267,8 +272,8 @@ pub fn fetch(
 
 /// Rows and columns as asked, or a malformed-answer error.
 fn check_shape(url: &str, block: &Block, rows: &[Vec<Option<Cell>>]) -> Result<(), EngineError> {
-    let bad = rows.len() != block.sources.len()
-        || rows.iter().any(|r| r.len() != block.targets.len());
+    let bad =
+        rows.len() != block.sources.len() || rows.iter().any(|r| r.len() != block.targets.len());
     let invalid = rows
         .iter()
         .flatten()

@@ -67,7 +67,11 @@ impl Client {
         loop {
             let result = call().and_then(|mut r| {
                 let status = r.status().as_u16();
-                let body = r.body_mut().with_config().limit(MAX_BODY).read_to_string()?;
+                let body = r
+                    .body_mut()
+                    .with_config()
+                    .limit(MAX_BODY)
+                    .read_to_string()?;
                 Ok(Answer { status, body })
             });
             let retry = match &result {

@@ -8,9 +8,7 @@ use super::cache::{Cache, coord_key};
 use super::engine::{self, Cell, Engine, EngineError, Fetched};
 use super::osrm::Osrm;
 use super::valhalla::Valhalla;
-use crate::model::{
-    EngineKind, EngineSpec, Location, Site, Travel, TravelMatrix, Trip,
-};
+use crate::model::{EngineKind, EngineSpec, Location, Site, Travel, TravelMatrix, Trip};
 
 /// A trip with its travel matrix in hand, and what it took.
 #[derive(Debug, Clone)]
@@ -62,7 +60,11 @@ pub fn resolve(trip: &Trip) -> Result<Resolved, EngineError> {
 /// with their own coordinates, candidates with coordinates as `"event#k"`
 /// (DESIGN §1), in that order.
 pub fn locations(trip: &Trip) -> Vec<(String, crate::model::Coord)> {
-    let mut out: Vec<_> = trip.places.iter().map(|p| (p.id.clone(), p.coord)).collect();
+    let mut out: Vec<_> = trip
+        .places
+        .iter()
+        .map(|p| (p.id.clone(), p.coord))
+        .collect();
     for e in &trip.events {
         match e.location() {
             Location::Site(Site::Coord(c)) => out.push((e.id.clone(), *c)),
@@ -129,9 +131,9 @@ pub fn resolve_with(
     // over every point); the others only for the targets they lack (a
     // new location: the old rows ask for one column).
     let mut missing: BTreeMap<Vec<usize>, Vec<usize>> = BTreeMap::new();
-    for i in 0..n {
+    for (i, row) in rows.iter().enumerate() {
         let lacks: Vec<usize> = (0..n)
-            .filter(|&j| j != i && !rows[i].contains_key(&keys[j]))
+            .filter(|&j| j != i && !row.contains_key(&keys[j]))
             .collect();
         if lacks.is_empty() {
             continue;

@@ -119,10 +119,12 @@ impl Engine for Valhalla {
         if a.status != 200 {
             return Err(refusal(&url, a.status, &a.body));
         }
-        let malformed = |reason: String| BlockError::Fatal(EngineError::Malformed {
-            url: url.clone(),
-            reason,
-        });
+        let malformed = |reason: String| {
+            BlockError::Fatal(EngineError::Malformed {
+                url: url.clone(),
+                reason,
+            })
+        };
         let t: Table = serde_json::from_str(&a.body)
             .map_err(|e| malformed(format!("not a sources_to_targets table: {e}")))?;
         let mut rows = Vec::with_capacity(t.sources_to_targets.len());

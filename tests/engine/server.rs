@@ -40,7 +40,9 @@ fn unavailable(why: &str) -> Option<PathBuf> {
     if std::env::var("CI").is_ok_and(|v| v == "true" || v == "1") {
         panic!("{msg} (CI=true: the engine tests must run)");
     }
-    eprintln!("\n!!!!! SKIPPING the routing-engine test: {msg}\n!!!!! run `scripts/valhalla.sh install` (needs CPython >= 3.12 and PyPI)\n");
+    eprintln!(
+        "\n!!!!! SKIPPING the routing-engine test: {msg}\n!!!!! run `scripts/valhalla.sh install` (needs CPython >= 3.12 and PyPI)\n"
+    );
     None
 }
 
@@ -126,7 +128,11 @@ impl Server {
 
     /// The port it listens on.
     pub fn port(&self) -> u16 {
-        self.url.rsplit(':').next().and_then(|p| p.parse().ok()).unwrap_or(0)
+        self.url
+            .rsplit(':')
+            .next()
+            .and_then(|p| p.parse().ok())
+            .unwrap_or(0)
     }
 
     /// Stops the server by its pid (kill, then wait for it).

@@ -41,7 +41,10 @@ pub(super) fn check(trip: &Trip, found: &mut Found) {
         found.error(
             "travel.timeout_s",
             "E011",
-            format!("timeout_s = {} is not a number of seconds in (0, {MAX_TIMEOUT_S}]", num(t)),
+            format!(
+                "timeout_s = {} is not a number of seconds in (0, {MAX_TIMEOUT_S}]",
+                num(t)
+            ),
             "give the timeout of one request in seconds, e.g. 30",
         );
     }
