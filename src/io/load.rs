@@ -21,6 +21,7 @@ use crate::model::validate::{Severity, validate};
 
 mod event;
 mod items;
+mod travel;
 
 /// A trip read from a file, with the warnings found.
 #[derive(Debug, Clone, PartialEq)]
