@@ -140,6 +140,8 @@ fn bad_engine_fields_name_file_line_and_field() {
             "url = \"http://127.0.0.1:8002\"\nprofile = \"a b\"",
             "E044",
         ),
+        ("engine = \"valhalla\"\n", "", "E004"),
+        ("url = \"http://127.0.0.1:8002\"\n", "", "E004"),
     ];
     for (from, to, code) in cases {
         let path = dir.path().join("bad.toml");
