@@ -114,6 +114,25 @@ fn the_matrix_is_the_engines_own_answer_and_keeps_asymmetry() {
     let again = resolve_with(&trip, &spec, &engine, Some(&cache)).expect("resolved again");
     assert_eq!((again.fetched_pairs, again.cached_pairs), (0, n * (n - 1)));
     assert_eq!(again.trip, r.trip);
+    // One new location: only its row and its column are fetched.
+    let mut more = trip.clone();
+    more.events.push(Event {
+        id: "bank".to_string(),
+        name: "Bank".to_string(),
+        kind: EventKind::Flexible {
+            duration: chrono::TimeDelta::minutes(15),
+            earliest: None,
+            latest: None,
+            location: Location::Site(Site::Coord(Coord {
+                lat: 43.733438,
+                lon: 7.421488,
+            })),
+        },
+    });
+    let grown = resolve_with(&more, &spec, &engine, Some(&cache)).expect("resolved with one more");
+    assert_eq!(grown.fetched_pairs, 2 * n);
+    assert_eq!(grown.cached_pairs, n * (n - 1));
+    assert_eq!(grown.requests, 2);
 }
 
 #[test]
