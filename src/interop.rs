@@ -3,8 +3,9 @@
 //!
 //! - [`import_ics`]: VEVENTs → fixed events (times converted to the local
 //!   zone of [`ImportOptions::tz`]), nights between event days → separators,
-//!   RRULE expanded within the planning window; what could not be placed or
-//!   was left out is listed in [`Imported`], never dropped silently.
+//!   recurrences (RFC 5545, with the `rrule` crate) expanded within the
+//!   planning window; what could not be read, placed or was left out is
+//!   listed in [`Imported`], never dropped silently.
 //! - [`export_ics`]: the plan as a calendar: events, drives, walks and
 //!   charging sessions, with stable UIDs.
 //! - [`export_geojson`]: stops, stations and legs per day.
@@ -18,7 +19,7 @@ mod import;
 mod locate;
 mod nights;
 mod read;
-mod rrule;
+mod recur;
 pub mod tz;
 
 use chrono::NaiveDateTime;
@@ -120,13 +121,19 @@ pub struct Skipped {
 pub struct IcsProblem {
     /// The event: its summary or UID.
     pub event: String,
+    /// The line of its BEGIN:VEVENT.
+    pub line: usize,
     /// What is wrong.
     pub message: String,
 }
 
 impl std::fmt::Display for IcsProblem {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "event {}: {}", self.event, self.message)
+        write!(
+            f,
+            "event {} (line {}): {}",
+            self.event, self.line, self.message
+        )
     }
 }
 
@@ -139,8 +146,8 @@ pub enum IcsError {
     /// No VEVENT at all.
     #[error("the calendar has no events (VEVENT)")]
     NoEvents,
-    /// Events the importer cannot read; every one is listed.
-    #[error("{} problem(s) in the calendar:\n{}", .0.len(), list(.0))]
+    /// No event could be read; every problem of every event is listed.
+    #[error("no event could be read, {} problem(s):\n{}", .0.len(), list(.0))]
     Invalid(Vec<IcsProblem>),
     /// The planning window is empty.
     #[error("bad planning window: {0}")]

@@ -3,8 +3,12 @@
 //! exported to `.ics` and parsed back, GeoJSON checked for structure, and
 //! the three subcommands run end to end.
 
+#[path = "interop/clients.rs"]
+mod clients;
 #[path = "interop/export.rs"]
 mod export;
+#[path = "interop/rules.rs"]
+mod rules;
 
 use std::path::{Path, PathBuf};
 
@@ -249,9 +253,10 @@ fn recurring_events_are_expanded_in_the_window() {
         "no events on the 15th: one night spans it"
     );
     assert!(
-        imp.notes
-            .iter()
-            .any(|n| n.contains("\"Gym\" repeats (daily): 3 occurrence(s)")),
+        imp.notes.iter().any(
+            |n| n.contains("\"Gym\" repeats (RRULE:FREQ=DAILY;INTERVAL=2;UNTIL=")
+                && n.ends_with(": 3 occurrence(s) in the window")
+        ),
         "{:?}",
         imp.notes
     );
@@ -303,7 +308,7 @@ fn bad_calendars_are_refused_with_every_problem() {
     for (event, what) in [
         ("Mars meeting", "Mars/Olympus_Mons"),
         ("Bad GEO", "GEO"),
-        ("Monthly review", "FREQ=MONTHLY"),
+        ("Forever", "out of range"),
         ("No start", "no DTSTART"),
         ("Backwards", "ends before it starts"),
         ("Garbage time", "tomorrow"),

@@ -2,15 +2,18 @@
 
 mod merge;
 
-use chrono::{NaiveDate, NaiveDateTime, NaiveTime, TimeDelta};
-use chrono_tz::Tz;
-use icalendar::Calendar;
+mod window;
 
+use chrono::{NaiveDate, NaiveDateTime};
+use chrono_tz::Tz;
+
+use super::read::lines::{self, shorten};
 use super::read::{self, Exdate, Item, Stamp};
+use super::recur::{self, Instance};
 use super::tz::utc_to_local;
-use super::{IcsError, ImportOptions, Imported, Skipped, fnv, rrule, slug};
+use super::{IcsError, IcsProblem, ImportOptions, Imported, Skipped, fnv, slug};
 use crate::model::validate::validate;
-use crate::model::{FORMAT, Place, Preferences, Start, Trip, Vehicle};
+use crate::model::{EventKind, FORMAT, Place, Preferences, Start, Trip, Vehicle};
 
 /// The placeholder vehicle of a trip imported without a base trip: a
 /// mid-size EV, to be edited by the user (docs/interop.md).
@@ -26,6 +29,9 @@ pub fn placeholder_vehicle() -> Vehicle {
         consumption_factor: 1.0,
     }
 }
+
+/// More occurrences of one event in the window than this: not imported.
+pub const MAX_IN_WINDOW: usize = 1000;
 
 /// One occurrence of a calendar event, in local time.
 #[derive(Debug, Clone)]
@@ -49,18 +55,20 @@ pub fn import_ics(
     base: Option<&Trip>,
     opts: &ImportOptions,
 ) -> Result<Imported, IcsError> {
-    let cal: Calendar = text
-        .parse()
-        .map_err(|e: String| IcsError::Syntax(first_line(&e)))?;
-    if !text.to_ascii_uppercase().contains("BEGIN:VCALENDAR") {
-        return Err(IcsError::Syntax("there is no BEGIN:VCALENDAR".to_string()));
-    }
-    let read = read::read(&cal, opts.tz).map_err(IcsError::Invalid)?;
-    if read.items.is_empty() {
+    let parsed = lines::parse(text).map_err(IcsError::Syntax)?;
+    let read = read::read(&parsed, opts.tz);
+    if read.events == 0 {
         return Err(IcsError::NoEvents);
     }
-    let window = window(base, opts, &read.items)?;
-    let trip = match base {
+    if read.items.is_empty() {
+        return Err(IcsError::Invalid(read.problems));
+    }
+    let mut notes = Vec::new();
+    let base = base
+        .map(|b| window::move_base(b, opts, &mut notes))
+        .transpose()?;
+    let window = window::window(base.as_ref(), opts, &read.items)?;
+    let trip = match &base {
         Some(b) => b.clone(),
         None => {
             let home = opts.home.ok_or(IcsError::NoHome)?;
@@ -94,10 +102,15 @@ pub fn import_ics(
         replaced: Vec::new(),
         nights: Vec::new(),
         unplaced: Vec::new(),
-        skipped: Vec::new(),
-        notes: Vec::new(),
+        skipped: unreadable(&read.problems),
+        notes: read
+            .notes
+            .iter()
+            .map(|n| format!("calendar: {n}"))
+            .collect(),
         issues: Vec::new(),
     };
+    imp.notes.append(&mut notes);
     imp.trip.name = opts
         .name
         .clone()
@@ -110,46 +123,25 @@ pub fn import_ics(
     Ok(imp)
 }
 
-/// The first line of a parser message (nom's can be long).
-fn first_line(e: &str) -> String {
-    e.lines()
-        .next()
-        .unwrap_or("unreadable")
-        .chars()
-        .take(200)
-        .collect()
-}
-
-/// The planning window `[from, until]` (docs/interop.md, "The window").
-fn window(
-    base: Option<&Trip>,
-    opts: &ImportOptions,
-    items: &[Item],
-) -> Result<(NaiveDateTime, NaiveDateTime), IcsError> {
-    let first_day = || {
-        let single = items
-            .iter()
-            .filter(|i| i.rule.is_none() && i.recurrence_id.is_none() && !i.cancelled)
-            .map(|i| i.start.local(opts.tz))
-            .min();
-        let any = items.iter().map(|i| i.start.local(opts.tz)).min();
-        let t = single.or(any).unwrap_or(NaiveDateTime::MIN);
-        NaiveDateTime::new(t.date(), NaiveTime::MIN)
-    };
-    let from = opts
-        .from
-        .or(base.map(|b| b.start.at))
-        .unwrap_or_else(first_day);
-    let until = opts
-        .until
-        .or(base.and_then(Trip::end_latest))
-        .unwrap_or(from + TimeDelta::days(7));
-    if until <= from {
-        return Err(IcsError::BadWindow(format!(
-            "the window ends ({until}) before it starts ({from})"
-        )));
+/// The events that could not be read: one entry per event, its problems joined.
+fn unreadable(problems: &[IcsProblem]) -> Vec<Skipped> {
+    let mut out: Vec<(usize, Skipped)> = Vec::new();
+    for p in problems {
+        match out.last_mut() {
+            Some((line, s)) if *line == p.line => {
+                s.reason.push_str("; ");
+                s.reason.push_str(&p.message);
+            }
+            _ => out.push((
+                p.line,
+                Skipped {
+                    what: format!("{} (line {})", p.event, p.line),
+                    reason: p.message.clone(),
+                },
+            )),
+        }
     }
-    Ok((from, until))
+    out.into_iter().map(|(_, s)| s).collect()
 }
 
 /// The id stem of an item: its summary as a slug and a hash of its UID.
@@ -172,7 +164,7 @@ fn stem(item: &Item) -> String {
 
 /// What an item is called in messages: summary and local start.
 fn what(item: &Item, start: NaiveDateTime) -> String {
-    let name = item.summary.as_deref().unwrap_or("(no title)");
+    let name = lines::clip(item.summary.as_deref().unwrap_or("(no title)"), 80);
     if item.all_day {
         format!("\"{name}\" on {}", start.date())
     } else {
@@ -193,42 +185,72 @@ fn occurrences<'a>(
         .collect();
     let mut out = Vec::new();
     for item in items {
-        let stem = stem(item);
-        let starts: Vec<(Stamp, Option<String>)> = match (&item.rule, item.recurrence_id) {
-            (Some(rule), None) => {
-                let last = item.start.same_zone(window.1, tz) + TimeDelta::days(1);
-                let all = rrule::expand(rule, item.start.naive, item.until, last);
-                let mut kept = Vec::new();
-                for t in all {
-                    let s = Stamp {
-                        naive: t,
-                        zone: item.start.zone,
-                    };
+        if let Some(reason) = exported_elsewhere(item, &imp.trip) {
+            imp.skipped.push(Skipped {
+                what: what(item, item.start.local(tz)),
+                reason,
+            });
+            continue;
+        }
+        let stem = match &item.exported {
+            Some((_, id)) => id.clone(),
+            None => stem(item),
+        };
+        let day = |s: &Stamp| Some(s.local(tz).format("%Y%m%d").to_string());
+        let one = |at| Instance { at, length: None };
+        let starts: Vec<(Instance, Option<String>)> = if let Some(r) = &item.recurrence_id {
+            vec![(one(item.start), day(r))]
+        } else if item.recurs() {
+            if let Some(reason) = series_reason(item) {
+                imp.skipped.push(Skipped {
+                    what: format!("{} (line {})", what(item, item.start.local(tz)), item.line),
+                    reason: format!("{reason}: the whole series"),
+                });
+                continue;
+            }
+            let all = match recur::expand(item, tz, window) {
+                Ok(all) => all,
+                Err(reason) => {
+                    imp.skipped.push(Skipped {
+                        what: format!("{} (line {})", what(item, item.start.local(tz)), item.line),
+                        reason,
+                    });
+                    continue;
+                }
+            };
+            all.into_iter()
+                .filter(|s| {
                     let excluded = item.exdates.iter().any(|x| match x {
-                        Exdate::Date(d) => *d == s.local(tz).date() || *d == t.date(),
-                        Exdate::At(x) => x.utc(tz) == s.utc(tz),
+                        Exdate::Date(d) => *d == s.at.local(tz).date() || *d == s.at.naive.date(),
+                        Exdate::At(x) => x.utc(tz) == s.at.utc(tz),
                     });
                     let replaced = overrides.iter().any(|(uid, r)| {
-                        Some(*uid) == item.uid.as_deref() && r.utc(tz) == s.utc(tz)
+                        Some(*uid) == item.uid.as_deref() && r.utc(tz) == s.at.utc(tz)
                     });
-                    if !excluded && !replaced {
-                        kept.push((s, Some(s.local(tz).format("%Y%m%d").to_string())));
-                    }
-                }
-                kept
-            }
-            (_, Some(r)) => vec![(item.start, Some(r.local(tz).format("%Y%m%d").to_string()))],
-            (None, None) => vec![(item.start, None)],
+                    !excluded && !replaced
+                })
+                .map(|s| (s, day(&s.at)))
+                .collect()
+        } else {
+            vec![(one(item.start), None)]
         };
-        let recurring = item.rule.is_some() && item.recurrence_id.is_none();
-        let mut in_window = 0;
+        let recurring = item.recurs();
+        let mut kept = Vec::new();
         for (s, suffix) in starts {
-            let start = s.local(tz);
+            let start = s.at.local(tz);
             let id = suffix.map_or_else(|| stem.clone(), |x| format!("{stem}-{x}"));
-            let end = match item.length {
-                Some(l) if item.all_day => start + l,
-                Some(l) => utc_to_local(s.utc(tz) + l, tz),
-                None => start,
+            let length = s.length.or(item.length);
+            let end = match length {
+                Some(l) if item.all_day => start.checked_add_signed(l),
+                Some(l) => {
+                    s.at.utc(tz)
+                        .checked_add_signed(l)
+                        .map(|e| utc_to_local(e, tz))
+                }
+                None => Some(start),
+            };
+            let Some(end) = end else {
+                continue;
             };
             let inside = if item.all_day {
                 start.date() <= window.1.date() && end.date() > window.0.date()
@@ -239,7 +261,7 @@ fn occurrences<'a>(
                 // Occurrences of a rule outside the window are not listed one by one.
                 (!recurring)
                     .then(|| format!("outside the planning window {} – {}", window.0, window.1))
-            } else if item.length.is_none() {
+            } else if length.is_none() {
                 Some("no DTEND or DURATION: a reminder, not an appointment".to_string())
             } else if item.cancelled {
                 Some("cancelled (STATUS:CANCELLED)".to_string())
@@ -255,35 +277,79 @@ fn occurrences<'a>(
                 });
                 continue;
             }
-            if !inside {
-                continue;
+            if inside {
+                kept.push(Occurrence {
+                    item,
+                    id,
+                    stem: stem.clone(),
+                    start,
+                    end,
+                });
             }
-            in_window += 1;
-            out.push(Occurrence {
-                item,
-                id,
-                stem: stem.clone(),
-                start,
-                end,
+        }
+        if recurring && kept.len() > MAX_IN_WINDOW {
+            imp.skipped.push(Skipped {
+                what: format!("{} (line {})", what(item, item.start.local(tz)), item.line),
+                reason: format!(
+                    "repeats {} times in the planning window (more than {MAX_IN_WINDOW}): not a series of appointments to drive to",
+                    kept.len()
+                ),
             });
+            continue;
         }
         if recurring {
+            let how = if item.rules.is_empty() {
+                "RDATE".to_string()
+            } else {
+                item.rules
+                    .iter()
+                    .map(|r| format!("RRULE:{}", shorten(r)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
             imp.notes.push(format!(
-                "{} repeats ({}): {in_window} occurrence(s) in the window",
+                "{} repeats ({how}): {} occurrence(s) in the window",
                 item.label(),
-                if item
-                    .rule
-                    .as_ref()
-                    .is_some_and(|r| r.freq == rrule::Freq::Weekly)
-                {
-                    "weekly"
-                } else {
-                    "daily"
-                }
+                kept.len()
             ));
         }
+        out.append(&mut kept);
     }
     out
+}
+
+/// Why a whole series is not imported, before it is expanded.
+fn series_reason(item: &Item) -> Option<&'static str> {
+    if item.cancelled {
+        Some("cancelled (STATUS:CANCELLED)")
+    } else if item.length.is_none() {
+        Some("no DTEND or DURATION: a reminder, not an appointment")
+    } else if item.length == Some(chrono::TimeDelta::zero()) {
+        Some("ends when it starts: a reminder, not an appointment")
+    } else {
+        None
+    }
+}
+
+/// Why an entry of a plan evplan exported is not an appointment to import:
+/// a drive, walk or charging session, or an event that the base trip has
+/// as a flexible event or a night (the plan only chose its time).
+fn exported_elsewhere(item: &Item, trip: &Trip) -> Option<String> {
+    let (kind, id) = item.exported.as_ref()?;
+    if kind != "event" {
+        return Some(format!(
+            "a {kind} of a plan exported by evplan, not an appointment"
+        ));
+    }
+    match trip.event(id).map(|e| &e.kind) {
+        Some(EventKind::Flexible { .. }) => Some(format!(
+            "the planned time of the base trip's flexible event \"{id}\" (exported by evplan); the event stays flexible"
+        )),
+        Some(EventKind::Separator { .. }) => Some(format!(
+            "the planned night of the base trip's separator \"{id}\" (exported by evplan); the separator stays"
+        )),
+        _ => None,
+    }
 }
 
 /// Dates from `first` up to but not including `end`'s date, within the window.

@@ -1,19 +1,20 @@
-//! Reading a calendar's VEVENTs with the `icalendar` crate into plain items:
-//! times with their zone, place hints, recurrence. Every problem of every
-//! event is collected, none stops the reading of the next.
+//! Reading a calendar's VEVENTs into plain items: times with their zone,
+//! place hints, recurrence. The structure is read leniently
+//! ([`lines::parse`]); a problem of one event is that event's problem, none
+//! stops the reading of the next.
 
-use chrono::{DateTime, NaiveDate, NaiveDateTime, NaiveTime, TimeDelta, TimeZone, Utc};
+use chrono::{DateTime, NaiveDate, NaiveDateTime, TimeDelta, TimeZone, Utc};
 use chrono_tz::Tz;
-use icalendar::{Calendar, CalendarComponent, Component, EventLike};
 
 use super::IcsProblem;
-use super::rrule::{self, Rule, Until};
 use super::tz::{Zones, local_to_utc, utc_to_local};
 use crate::model::Coord;
 
+pub mod lines;
 mod values;
 
-use values::{exdates, geo, parse_duration, stamp};
+use lines::{Block, Parsed};
+use values::{duration, exdates, geo, rdates, stamp, text};
 
 /// The zone a calendar time is written in.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,6 +73,17 @@ pub enum Exdate {
     At(Stamp),
 }
 
+/// An RDATE entry: one more occurrence.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rdate {
+    /// Its start.
+    pub at: Stamp,
+    /// It is a DATE.
+    pub all_day: bool,
+    /// Its own length (a PERIOD); else the event's.
+    pub length: Option<TimeDelta>,
+}
+
 /// One VEVENT, read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Item {
@@ -91,142 +103,132 @@ pub struct Item {
     pub all_day: bool,
     /// From DTEND or DURATION; `None` when neither is given.
     pub length: Option<TimeDelta>,
-    /// RRULE.
-    pub rule: Option<Rule>,
-    /// RRULE's UNTIL in the event's own zone.
-    pub until: Option<NaiveDateTime>,
+    /// The RRULE values, as written.
+    pub rules: Vec<String>,
+    /// RDATEs.
+    pub rdates: Vec<Rdate>,
     /// EXDATEs.
     pub exdates: Vec<Exdate>,
     /// RECURRENCE-ID: this item replaces one occurrence of its UID's rule.
     pub recurrence_id: Option<Stamp>,
+    /// The line of its BEGIN:VEVENT.
+    pub line: usize,
+    /// An entry of a plan evplan exported: its kind (`event`, `drive`,
+    /// `walk`, `charging`) and key (the event id), from its UID.
+    pub exported: Option<(String, String)>,
 }
 
 impl Item {
     /// The event for messages: its summary, or its UID.
     pub fn label(&self) -> String {
-        match (&self.summary, &self.uid) {
-            (Some(s), _) => format!("\"{s}\""),
-            (None, Some(u)) => format!("UID {u}"),
-            (None, None) => "an event without SUMMARY or UID".to_string(),
-        }
+        label(self.summary.as_deref(), self.uid.as_deref())
+    }
+
+    /// It repeats: RRULE or RDATE, and it is not an override.
+    pub fn recurs(&self) -> bool {
+        (!self.rules.is_empty() || !self.rdates.is_empty()) && self.recurrence_id.is_none()
+    }
+}
+
+/// `YYYYMMDD`, `YYYYMMDDTHHMMSS` or `…Z`: the time, whether it is a date
+/// only, whether it is UTC.
+pub fn date_time(value: &str) -> Option<(NaiveDateTime, bool, bool)> {
+    values::parse_date_time(value)
+}
+
+/// An event for messages.
+fn label(summary: Option<&str>, uid: Option<&str>) -> String {
+    match (summary, uid) {
+        (Some(s), _) => format!("\"{}\"", lines::clip(s, 80)),
+        (None, Some(u)) => format!("UID {}", lines::clip(u, 80)),
+        (None, None) => "an event without SUMMARY or UID".to_string(),
     }
 }
 
 /// What the calendar holds.
 #[derive(Debug, Clone, Default)]
 pub struct Read {
-    /// Its VEVENTs.
+    /// Its readable VEVENTs.
     pub items: Vec<Item>,
+    /// The VEVENTs that could not be read, one problem each.
+    pub problems: Vec<IcsProblem>,
+    /// How many VEVENTs there are.
+    pub events: usize,
     /// X-WR-CALNAME, if any.
     pub name: Option<String>,
+    /// What was ignored while reading.
+    pub notes: Vec<String>,
 }
 
-/// Reads every VEVENT of `cal`, converting floating times with `local`.
-pub fn read(cal: &Calendar, local: Tz) -> Result<Read, Vec<IcsProblem>> {
+/// Reads every VEVENT of every calendar in `parsed`; a floating DTEND is
+/// read in `local` for the event's length.
+pub fn read(parsed: &Parsed, local: Tz) -> Read {
     let mut zones = Zones::default();
-    for c in cal.iter() {
-        if let CalendarComponent::Other(o) = c
-            && o.component_kind() == "VTIMEZONE"
-            && let (Some(id), Some(loc)) =
-                (o.property_value("TZID"), o.property_value("X-LIC-LOCATION"))
-        {
-            zones.alias(id, loc);
+    for cal in &parsed.calendars {
+        for tz in cal.blocks("VTIMEZONE") {
+            if let (Some(id), Some(loc)) = (tz.get("TZID"), tz.get("X-LIC-LOCATION")) {
+                zones.alias(&text(&id.value), &text(&loc.value));
+            }
         }
     }
     let mut out = Read {
-        items: Vec::new(),
-        name: cal.get_name().map(str::to_string),
+        notes: parsed.notes.clone(),
+        name: parsed
+            .calendars
+            .iter()
+            .find_map(|c| c.get("X-WR-CALNAME"))
+            .map(|l| text(&l.value).trim().to_string())
+            .filter(|n| !n.is_empty()),
+        ..Read::default()
     };
-    let mut problems = Vec::new();
-    for ev in cal.events() {
-        let mut p = Vec::new();
-        if let Some(item) = read_event(ev, &zones, local, &mut p) {
-            out.items.push(item);
+    for ev in parsed.calendars.iter().flat_map(|c| c.blocks("VEVENT")) {
+        out.events += 1;
+        match read_event(ev, &zones, local) {
+            Ok(item) => out.items.push(item),
+            Err(messages) => {
+                let event = label(
+                    ev.get("SUMMARY").map(|l| text(&l.value)).as_deref(),
+                    ev.get("UID").map(|l| l.value.as_str()),
+                );
+                out.problems
+                    .extend(messages.into_iter().map(|message| IcsProblem {
+                        event: event.clone(),
+                        line: ev.line,
+                        message,
+                    }));
+            }
         }
-        problems.append(&mut p);
     }
-    if problems.is_empty() {
-        Ok(out)
-    } else {
-        Err(problems)
-    }
+    out
 }
 
-/// One VEVENT; problems go to `problems`.
-fn read_event(
-    ev: &icalendar::Event,
-    zones: &Zones,
-    local: Tz,
-    problems: &mut Vec<IcsProblem>,
-) -> Option<Item> {
-    let summary = ev
-        .get_summary()
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty());
-    let uid = ev.get_uid().map(str::to_string);
-    let label = Item {
-        uid: uid.clone(),
-        summary: summary.clone(),
-        ..placeholder()
-    }
-    .label();
-    let mut problem = |message: String| {
-        problems.push(IcsProblem {
-            event: label.clone(),
-            message,
-        })
-    };
-
-    let geo = match geo(ev) {
-        Ok(g) => g,
-        Err(m) => {
-            problem(m);
-            None
-        }
-    };
-    let start = match ev.properties().get("DTSTART") {
+/// One VEVENT, or every problem it has.
+fn read_event(ev: &Block, zones: &Zones, local: Tz) -> Result<Item, Vec<String>> {
+    let mut problems = Vec::new();
+    let mut problem = |m: String| problems.push(m);
+    let geo = geo(ev).map_err(&mut problem).ok().flatten();
+    let start = match ev.get("DTSTART") {
         None => {
             problem("has no DTSTART".to_string());
             None
         }
-        Some(prop) => stamp(prop, zones).map_err(&mut problem).ok(),
+        Some(l) => stamp(l, zones).map_err(&mut problem).ok(),
     };
     let end = ev
-        .properties()
         .get("DTEND")
-        .and_then(|prop| stamp(prop, zones).map_err(&mut problem).ok());
-    let duration = ev
-        .property_value("DURATION")
-        .and_then(|d| match parse_duration(d) {
-            Some(x) => Some(x),
-            None => {
-                problem(format!(
-                    "DURATION {d} is not an ISO 8601 duration such as PT1H30M"
-                ));
-                None
-            }
-        });
-    let (rule, mut until) = match ev.property_value("RRULE").map(rrule::parse) {
-        None => (None, None),
-        Some(Ok(r)) => (Some(r), None),
-        Some(Err(m)) => {
-            problem(m);
-            (None, None)
-        }
-    };
-    if ev.properties().contains_key("RDATE") {
-        problem(
-            "RDATE is not supported (use RRULE, or list the dates as events of their own)"
-                .to_string(),
-        );
-    }
+        .and_then(|l| stamp(l, zones).map_err(&mut problem).ok());
+    let length = ev
+        .get("DURATION")
+        .and_then(|l| duration(&l.value).map_err(&mut problem).ok());
+    let rdates = rdates(ev, zones).map_err(&mut problem).unwrap_or_default();
     let exdates = exdates(ev, zones).map_err(&mut problem).unwrap_or_default();
     let recurrence_id = ev
-        .properties()
         .get("RECURRENCE-ID")
-        .and_then(|p| stamp(p, zones).map_err(&mut problem).ok());
-    let ((start, all_day), end) = (start?, end);
-    let length = match (end, duration) {
+        .and_then(|l| stamp(l, zones).map_err(&mut problem).ok());
+    let Some((start, all_day)) = start else {
+        return Err(problems);
+    };
+    let length = match (end, length) {
         (Some((e, _)), _) => Some(e.utc(local) - start.utc(local)),
         (None, Some(d)) => Some(d),
         (None, None) if all_day => Some(TimeDelta::days(1)),
@@ -240,68 +242,43 @@ fn read_event(
             start.naive,
             l.num_minutes()
         ));
-        return None;
     }
-    if let Some(r) = &rule {
-        until = r.until.map(|u| match u {
-            Until::Date(d) => {
-                NaiveDateTime::new(d, NaiveTime::MIN) + TimeDelta::days(1) - TimeDelta::seconds(1)
-            }
-            Until::Local(t) => t,
-            Until::Utc(t) => Stamp {
-                naive: t,
-                zone: Zone::Utc,
-            }
-            .local(local_zone(start.zone, local)),
-        });
+    if !problems.is_empty() {
+        return Err(problems);
     }
-    Some(Item {
-        uid,
-        summary,
-        location: ev
-            .get_location()
-            .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty()),
+    let value = |name: &str| {
+        ev.get(name)
+            .map(|l| text(&l.value).trim().to_string())
+            .filter(|s| !s.is_empty())
+    };
+    Ok(Item {
+        uid: ev.get("UID").map(|l| l.value.trim().to_string()),
+        summary: value("SUMMARY"),
+        location: value("LOCATION"),
         geo,
         cancelled: ev
-            .property_value("STATUS")
-            .is_some_and(|s| s.eq_ignore_ascii_case("CANCELLED")),
+            .get("STATUS")
+            .is_some_and(|s| s.value.trim().eq_ignore_ascii_case("CANCELLED")),
         start,
         all_day,
         length,
-        rule,
-        until,
+        rules: ev
+            .all("RRULE")
+            .map(|l| l.value.trim().to_string())
+            .collect(),
+        rdates,
         exdates,
         recurrence_id: recurrence_id.map(|(s, _)| s),
+        line: ev.line,
+        exported: ev.get("UID").and_then(|l| exported(l.value.trim())),
     })
 }
 
-/// The zone whose wall clock an event's rule runs in.
-fn local_zone(zone: Zone, local: Tz) -> Tz {
-    match zone {
-        Zone::Tz(z) => z,
-        Zone::Utc => chrono_tz::UTC,
-        Zone::Floating => local,
-    }
-}
-
-/// An empty item, only for [`Item::label`].
-fn placeholder() -> Item {
-    Item {
-        uid: None,
-        summary: None,
-        location: None,
-        geo: None,
-        cancelled: false,
-        start: Stamp {
-            naive: NaiveDateTime::MIN,
-            zone: Zone::Floating,
-        },
-        all_day: false,
-        length: None,
-        rule: None,
-        until: None,
-        exdates: Vec::new(),
-        recurrence_id: None,
-    }
+/// `<kind>-<key>.<trip>@evplan`, the UIDs `export_ics` writes.
+fn exported(uid: &str) -> Option<(String, String)> {
+    let (entry, _trip) = uid.strip_suffix("@evplan")?.rsplit_once('.')?;
+    ["event", "drive", "walk", "charging"].iter().find_map(|k| {
+        let key = entry.strip_prefix(k)?.strip_prefix('-')?;
+        (!key.is_empty()).then(|| (k.to_string(), key.to_string()))
+    })
 }

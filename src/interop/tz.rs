@@ -15,7 +15,8 @@ pub fn from_env_value(value: &str) -> Option<Tz> {
     value.trim().trim_start_matches(':').parse().ok()
 }
 
-/// Windows zone names that calendars from Outlook and Exchange write as TZID.
+/// Windows zone names that calendars from Outlook and Exchange write as TZID
+/// (the CLDR `windowsZones` mapping for the zone's main territory).
 const WINDOWS_NAMES: &[(&str, &str)] = &[
     ("W. Europe Standard Time", "Europe/Berlin"),
     ("Central Europe Standard Time", "Europe/Budapest"),
@@ -29,6 +30,33 @@ const WINDOWS_NAMES: &[(&str, &str)] = &[
     ("Central Standard Time", "America/Chicago"),
     ("Mountain Standard Time", "America/Denver"),
     ("Pacific Standard Time", "America/Los_Angeles"),
+    ("Greenwich Standard Time", "Atlantic/Reykjavik"),
+    ("GTB Standard Time", "Europe/Bucharest"),
+    ("Turkey Standard Time", "Europe/Istanbul"),
+    ("Russian Standard Time", "Europe/Moscow"),
+    ("Israel Standard Time", "Asia/Jerusalem"),
+    ("Egypt Standard Time", "Africa/Cairo"),
+    ("South Africa Standard Time", "Africa/Johannesburg"),
+    ("Morocco Standard Time", "Africa/Casablanca"),
+    ("Arab Standard Time", "Asia/Riyadh"),
+    ("Arabian Standard Time", "Asia/Dubai"),
+    ("Pakistan Standard Time", "Asia/Karachi"),
+    ("India Standard Time", "Asia/Kolkata"),
+    ("SE Asia Standard Time", "Asia/Bangkok"),
+    ("Singapore Standard Time", "Asia/Singapore"),
+    ("China Standard Time", "Asia/Shanghai"),
+    ("Taipei Standard Time", "Asia/Taipei"),
+    ("Korea Standard Time", "Asia/Seoul"),
+    ("Tokyo Standard Time", "Asia/Tokyo"),
+    ("AUS Eastern Standard Time", "Australia/Sydney"),
+    ("New Zealand Standard Time", "Pacific/Auckland"),
+    ("Atlantic Standard Time", "America/Halifax"),
+    ("E. South America Standard Time", "America/Sao_Paulo"),
+    ("Central Standard Time (Mexico)", "America/Mexico_City"),
+    ("Canada Central Standard Time", "America/Regina"),
+    ("US Mountain Standard Time", "America/Phoenix"),
+    ("Alaskan Standard Time", "America/Anchorage"),
+    ("Hawaiian Standard Time", "Pacific/Honolulu"),
 ];
 
 /// Resolves TZIDs: IANA names, names with a vendor prefix
