@@ -4,6 +4,8 @@ mod merge;
 
 mod window;
 
+use std::collections::HashSet;
+
 use chrono::{NaiveDate, NaiveDateTime};
 use chrono_tz::Tz;
 
@@ -12,7 +14,7 @@ use super::read::{self, Exdate, Item, Stamp};
 use super::recur::{self, Instance};
 use super::tz::utc_to_local;
 use super::{IcsError, IcsProblem, ImportOptions, Imported, Skipped, fnv, slug};
-use crate::model::validate::validate;
+use crate::model::validate::{MAX_EVENTS, validate};
 use crate::model::{EventKind, FORMAT, Place, Preferences, Start, Trip, Vehicle};
 
 /// The placeholder vehicle of a trip imported without a base trip: a
@@ -179,9 +181,9 @@ fn occurrences<'a>(
     window: (NaiveDateTime, NaiveDateTime),
     imp: &mut Imported,
 ) -> Vec<Occurrence<'a>> {
-    let overrides: Vec<(&str, Stamp)> = items
+    let overrides: HashSet<(&str, i64)> = items
         .iter()
-        .filter_map(|i| Some((i.uid.as_deref()?, i.recurrence_id?)))
+        .filter_map(|i| Some((i.uid.as_deref()?, i.recurrence_id?.utc(tz).timestamp())))
         .collect();
     let mut out = Vec::new();
     for item in items {
@@ -218,15 +220,24 @@ fn occurrences<'a>(
                     continue;
                 }
             };
+            let mut days = HashSet::new();
+            let mut instants = HashSet::new();
+            for x in &item.exdates {
+                match x {
+                    Exdate::Date(d) => days.insert(*d),
+                    Exdate::At(x) => instants.insert(x.utc(tz).timestamp()),
+                };
+            }
             all.into_iter()
                 .filter(|s| {
-                    let excluded = item.exdates.iter().any(|x| match x {
-                        Exdate::Date(d) => *d == s.at.local(tz).date() || *d == s.at.naive.date(),
-                        Exdate::At(x) => x.utc(tz) == s.at.utc(tz),
-                    });
-                    let replaced = overrides.iter().any(|(uid, r)| {
-                        Some(*uid) == item.uid.as_deref() && r.utc(tz) == s.at.utc(tz)
-                    });
+                    let t = s.at.utc(tz).timestamp();
+                    let excluded = days.contains(&s.at.local(tz).date())
+                        || days.contains(&s.at.naive.date())
+                        || instants.contains(&t);
+                    let replaced = item
+                        .uid
+                        .as_deref()
+                        .is_some_and(|uid| overrides.contains(&(uid, t)));
                     !excluded && !replaced
                 })
                 .map(|s| (s, day(&s.at)))
@@ -293,6 +304,15 @@ fn occurrences<'a>(
                 reason: format!(
                     "repeats {} times in the planning window (more than {MAX_IN_WINDOW}): not a series of appointments to drive to",
                     kept.len()
+                ),
+            });
+            continue;
+        }
+        if out.len() + kept.len() > MAX_EVENTS {
+            imp.skipped.push(Skipped {
+                what: format!("{} (line {})", what(item, item.start.local(tz)), item.line),
+                reason: format!(
+                    "the trip would have more than {MAX_EVENTS} events from this calendar (evplan plans at most {MAX_EVENTS})"
                 ),
             });
             continue;

@@ -69,7 +69,7 @@ pub fn expand(
             length: r.length,
         });
     }
-    out.sort_by_key(|s| s.at.utc(local));
+    out.sort_by_cached_key(|s| s.at.utc(local));
     out.dedup_by_key(|s| s.at.utc(local));
     Ok(out)
 }
@@ -114,6 +114,28 @@ fn rule(
         .clone()
         .validate(start)
         .map_err(|e| named(e.to_string()))?;
+    // The crate makes a whole period's occurrences at once: refuse a rule
+    // whose one period alone would be more than the budget (every second of
+    // a year), before it fills the memory.
+    let per_day = [
+        validated.get_by_hour().len(),
+        validated.get_by_minute().len(),
+        validated.get_by_second().len(),
+    ]
+    .iter()
+    .fold(1usize, |n, &k| n.saturating_mul(k.max(1)));
+    let (days, period) = match validated.get_freq() {
+        Frequency::Yearly => (366, "year"),
+        Frequency::Monthly => (31, "month"),
+        Frequency::Weekly => (7, "week"),
+        _ => (1, "day"),
+    };
+    if per_day.saturating_mul(days) > BUDGET {
+        return Err(named(format!(
+            "up to {} occurrences in each {period}: too dense to expand",
+            per_day.saturating_mul(days)
+        )));
+    }
     let count = validated.get_count();
     let mut first = start;
     if count.is_none() {

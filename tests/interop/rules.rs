@@ -326,3 +326,25 @@ fn a_rule_the_crate_cannot_do_skips_that_event_only() {
         imp.skipped
     );
 }
+
+#[test]
+fn a_rule_too_dense_for_memory_is_refused_before_it_is_expanded() {
+    let all = |n: u32| (0..n).map(|k| k.to_string()).collect::<Vec<_>>().join(",");
+    let dense = format!(
+        "RRULE:FREQ=YEARLY;BYHOUR={};BYMINUTE={};BYSECOND={}",
+        all(24),
+        all(60),
+        all(60)
+    );
+    let (got, imp) = starts(
+        &calendar("20260101T000000", &dense),
+        dt(2026, 12, 14, 0, 0),
+        dt(2026, 12, 16, 0, 0),
+    );
+    assert!(got.is_empty());
+    assert!(
+        imp.skipped[0].reason.contains("too dense"),
+        "{:#?}",
+        imp.skipped
+    );
+}
