@@ -7,6 +7,8 @@
 mod clients;
 #[path = "interop/export.rs"]
 mod export;
+#[path = "interop/mutate.rs"]
+mod mutate;
 #[path = "interop/rules.rs"]
 mod rules;
 

@@ -448,3 +448,35 @@ fn regression_import_ics_does_not_panic_on_a_huge_duration_and_says_what_it_skip
     );
     assert!(err.contains("imported 1 event(s)"), "{err}");
 }
+
+#[test]
+fn regression_dates_a_trip_file_cannot_hold_are_that_events_problem() {
+    // Found by tests/interop/mutate.rs: 9999-12-31T23:59:59Z is in the year
+    // 10000 in Berlin, which a trip file cannot hold.
+    let text = with_good(&["UID:f\r\nSUMMARY:Far\r\nDTSTART:99991231T235959Z\r\nDURATION:PT1H"]);
+    let imp = interop::import_ics(&text, Some(&base()), &ImportOptions::default())
+        .expect("imports the rest");
+    assert_eq!(imp.added.len(), 1);
+    assert!(
+        imp.skipped[0]
+            .reason
+            .contains("out of range (years 1583 – 9000)"),
+        "{:#?}",
+        imp.skipped
+    );
+    let alone = with_good(&[]).replace("DTSTART:20261215T090000", "DTSTART:99991231T235959Z");
+    assert!(matches!(
+        interop::import_ics(
+            &alone,
+            None,
+            &ImportOptions {
+                home: Some(Coord {
+                    lat: 49.0,
+                    lon: 12.0
+                }),
+                ..ImportOptions::default()
+            }
+        ),
+        Err(IcsError::Invalid(_))
+    ));
+}

@@ -2,7 +2,7 @@
 //! EXDATE and RDATE lists, escaped text. Every value out of range is an
 //! error message for its event, never a panic.
 
-use chrono::{NaiveDate, NaiveDateTime, NaiveTime, TimeDelta};
+use chrono::{Datelike, NaiveDate, NaiveDateTime, NaiveTime, TimeDelta};
 
 use super::lines::{Block, Line, shorten};
 use super::{Exdate, Rdate, Stamp, Zone};
@@ -11,6 +11,11 @@ use crate::model::Coord;
 
 /// The longest DURATION accepted: 100 years.
 const MAX_DAYS: i64 = 36_525;
+
+/// The years a date of an event may have: the Gregorian calendar, and far
+/// enough from 9999 that a time zone and a long event stay in the years
+/// a trip file can hold.
+const YEARS: std::ops::RangeInclusive<i32> = 1583..=9000;
 
 /// Unescapes a TEXT value (`\,` `\;` `\\` `\n`).
 pub(super) fn text(value: &str) -> String {
@@ -44,6 +49,14 @@ fn one(key: &str, value: &str, line: &Line, zones: &Zones) -> Result<(Stamp, boo
         )
     };
     let (naive, date_only, utc) = parse_date_time(value).ok_or_else(bad)?;
+    if !YEARS.contains(&naive.year()) {
+        return Err(format!(
+            "{key} {} is out of range (years {} – {})",
+            shorten(value),
+            YEARS.start(),
+            YEARS.end()
+        ));
+    }
     if date_only {
         return Ok((
             Stamp {
