@@ -99,6 +99,11 @@ fn rule(
     zone: Tz,
 ) -> Result<Vec<DateTime<rrule::Tz>>, String> {
     let named = |m: String| format!("RRULE {}: {m}", shorten(text));
+    if !text.is_ascii() {
+        // The crate slices weekday codes by bytes and panics inside a
+        // multi-byte character (`BYDAY=W\u{feff}E`); a rule is ASCII.
+        return Err(named("has characters other than ASCII".to_string()));
+    }
     let (rest, until) = split_until(text, zone).map_err(named)?;
     let mut parsed: RRule<Unvalidated> = format!("RRULE:{rest}")
         .parse()

@@ -348,3 +348,20 @@ fn a_rule_too_dense_for_memory_is_refused_before_it_is_expanded() {
         imp.skipped
     );
 }
+
+#[test]
+fn regression_a_rule_with_other_than_ascii_is_refused_not_a_panic() {
+    // Found by tests/interop/mutate.rs: the rrule crate panics slicing
+    // `W\u{feff}E` (a byte-order mark inside BYDAY).
+    let (got, imp) = starts(
+        &calendar("20261214T090000", "RRULE:FREQ=WEEKLY;BYDAY=W\u{feff}E"),
+        dt(2026, 12, 14, 0, 0),
+        dt(2026, 12, 16, 0, 0),
+    );
+    assert!(got.is_empty());
+    assert!(
+        imp.skipped[0].reason.contains("other than ASCII"),
+        "{:#?}",
+        imp.skipped
+    );
+}
