@@ -169,6 +169,7 @@ mod tests {
             power_kw,
             plugs: vec![plug.into()],
             points,
+            source: None,
         }
     }
 

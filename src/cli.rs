@@ -6,6 +6,7 @@
 mod bench;
 mod commands;
 mod interop;
+pub mod osm;
 mod progress;
 mod text;
 
@@ -122,6 +123,14 @@ pub enum Command {
         #[arg(long)]
         tz: Option<String>,
     },
+    /// OpenStreetMap data: build the index of stations and places (docs/data.md).
+    #[command(subcommand)]
+    Osm(osm::OsmCommand),
+    /// Fill a trip's category events with candidates and add nearby stations from the OSM index.
+    Enrich(osm::EnrichArgs),
+    /// Search the OSM index for named places.
+    #[command(subcommand)]
+    Places(osm::PlacesCommand),
     /// Export a plan as GeoJSON: stops, stations and legs per day.
     ExportGeojson {
         /// The trip file (TOML).
@@ -216,6 +225,9 @@ pub fn run() -> i32 {
         Some(Command::ExportGeojson { trip, plan, output }) => {
             interop::export_geojson(&trip, &plan, output.as_deref())
         }
+        Some(Command::Osm(cmd)) => osm::osm(&cmd),
+        Some(Command::Enrich(args)) => osm::enrich(&args),
+        Some(Command::Places(cmd)) => osm::places(&cmd),
         Some(Command::Replay {
             script,
             trip,

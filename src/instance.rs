@@ -36,6 +36,11 @@ pub enum CompileError {
     /// A trip without events.
     #[error("the trip has no events")]
     NoEvents,
+    /// A category event whose candidates are not found yet.
+    #[error(
+        "event `{0}` has a category but no candidates yet: run `evplan enrich TRIP --osm INDEX`"
+    )]
+    Unresolved(String),
 }
 
 /// The kind of an event, as the evaluator needs it.
@@ -236,6 +241,7 @@ pub fn compile(trip: &Trip) -> Result<Instance, CompileError> {
                 .enumerate()
                 .map(|(k, c)| site_loc(&c.site, format!("{}#{k}", e.id), &c.name))
                 .collect::<Result<_, _>>()?,
+            Location::Category(_) => return Err(CompileError::Unresolved(e.id.clone())),
         };
         let w = match &e.kind {
             EventKind::Fixed { start, end, .. } => Window {

@@ -41,7 +41,7 @@ mod write;
 
 pub mod plan;
 
-pub use load::{Loaded, load, parse, parse_unchecked};
+pub use load::{Loaded, load, load_allowing, parse, parse_allowing, parse_unchecked};
 pub use problem::{LoadError, Problem, SaveError};
 pub use save::{backup_path, save};
 pub use write::to_toml;

@@ -8,6 +8,7 @@
 //!
 //! - [`model`]: the trip as the user wrote it, and `validate()`.
 //! - [`io`]: TOML load/save (format version, atomic save) and the plan JSON.
+//! - [`osm`]: the OpenStreetMap index, enrichment and place search.
 //! - [`travel`]: the distance/time matrix (geographic default or explicit).
 //! - [`charge`]: station preselection, walking times, charging rates.
 //! - [`instance`]: a trip compiled into dense arrays for the solvers.
@@ -29,6 +30,7 @@ pub mod instance;
 pub mod interop;
 pub mod io;
 pub mod model;
+pub mod osm;
 pub mod solve;
 pub mod travel;
 pub mod tui;

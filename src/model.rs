@@ -11,7 +11,10 @@ mod event;
 mod trip;
 pub mod validate;
 
-pub use event::{Candidate, Event, EventKind, Location, Site};
+pub use event::{
+    Candidate, CategoryQuery, DEFAULT_MAX_CANDIDATES, DEFAULT_RADIUS_M, Event, EventKind, Location,
+    Site,
+};
 pub use trip::{
     Charger, Coord, End, FORMAT, Place, Preferences, Start, Station, Travel, TravelMatrix, Trip,
     Vehicle,

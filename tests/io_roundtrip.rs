@@ -93,10 +93,12 @@ fn every_field() -> Trip {
                         lat: 49.031,
                         lon: 12.11,
                     }),
+                    source: None,
                 },
                 Candidate {
                     name: "At the hotel".into(),
                     site: Site::Place("hotel".into()),
+                    source: Some("osm:way/7".into()),
                 },
             ]),
         },
@@ -174,6 +176,7 @@ fn every_field() -> Trip {
                 power_kw: 50.0,
                 plugs: vec!["CCS".into(), "Type2".into()],
                 points: 4,
+                source: Some("osm:node/123".into()),
             },
             Station {
                 id: "st-1".into(),
@@ -185,6 +188,7 @@ fn every_field() -> Trip {
                 power_kw: 22.0,
                 plugs: vec!["Type2".into()],
                 points: 1,
+                source: None,
             },
         ],
         travel: Some(Travel::Geographic { detour: 1.35 }),
@@ -279,8 +283,8 @@ fn the_text_is_in_the_layout_of_the_design() {
         "end = 2026-12-14T10:00:30\n",
         "duration = \"45m 5s 250ms\"\n",
         "min_duration = \"10h 1m 1s\"\n",
-        "  { name = \"At the hotel\", place = \"hotel\" },\n",
-        "points = 4\n",
+        "  { name = \"At the hotel\", place = \"hotel\", source = \"osm:way/7\" },\n",
+        "points = 4\nsource = \"osm:node/123\"\n",
         "detour = 1.35\n",
     ] {
         assert!(text.contains(line), "{line:?} not in\n{text}");

@@ -114,6 +114,7 @@ fn tiny(seed: u64) -> Trip {
                         Candidate {
                             name: format!("{id} cand {c}"),
                             site: Site::Coord(sites.last().expect("site").1),
+                            source: None,
                         }
                     })
                     .collect();
@@ -155,6 +156,7 @@ fn tiny(seed: u64) -> Trip {
                 power_kw,
                 plugs,
                 points: 2,
+                source: None,
             });
         }
     }

@@ -81,6 +81,7 @@ fn trip(events: Vec<Event>) -> Trip {
             power_kw: 150.0,
             plugs: vec!["CCS".into()],
             points: 2,
+            source: None,
         }],
         travel: Some(Travel::Matrix(TravelMatrix {
             ids,

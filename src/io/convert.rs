@@ -285,5 +285,9 @@ fn candidate(
             return None;
         }
     };
-    Some(Candidate { name, site })
+    Some(Candidate {
+        name,
+        site,
+        source: raw.source.clone(),
+    })
 }

@@ -33,13 +33,20 @@ pub struct Loaded {
 
 /// Reads and checks the trip file at `path`.
 pub fn load(path: &Path) -> Result<Loaded, LoadError> {
+    load_allowing(path, &[])
+}
+
+/// Reads and checks the trip file at `path`, with the semantic errors of the
+/// `allowed` codes let through (`evplan enrich` reads trips with unresolved
+/// categories, E041, this way).
+pub fn load_allowing(path: &Path, allowed: &[&str]) -> Result<Loaded, LoadError> {
     let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
         path: path.to_path_buf(),
         source,
     })?;
     let file = path.display().to_string();
     match String::from_utf8(bytes) {
-        Ok(text) => parse(&text, &file),
+        Ok(text) => parse_allowing(&text, &file, allowed),
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
             Err(LoadError::Syntax(Box::new(not_utf8(
@@ -96,6 +103,11 @@ fn key_of_line(line_text: &str) -> String {
 
 /// Parses and checks a trip file's text; `file` names it in problems.
 pub fn parse(text: &str, file: &str) -> Result<Loaded, LoadError> {
+    parse_allowing(text, file, &[])
+}
+
+/// [`parse`], with the semantic errors of the `allowed` codes let through.
+pub fn parse_allowing(text: &str, file: &str, allowed: &[&str]) -> Result<Loaded, LoadError> {
     let doc = DeTable::parse(text)
         .map_err(|e| LoadError::Syntax(Box::new(syntax_problem(text, file, &e))))?;
     let index = SpanIndex::new(text, &doc);
@@ -105,6 +117,9 @@ pub fn parse(text: &str, file: &str) -> Result<Loaded, LoadError> {
     if let Some(read) = read {
         let clean = sink.problems.is_empty();
         for issue in validate(&read.trip) {
+            if issue.is_error() && allowed.contains(&issue.code) {
+                continue;
+            }
             let Some(path) = read.file_path(&issue.field) else {
                 continue;
             };

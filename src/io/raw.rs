@@ -97,7 +97,8 @@ pub(super) struct RawFixed {
     pub candidates: Option<Vec<RawCandidate>>,
 }
 
-/// An `[[event]]` with `kind = "flexible"`.
+/// An `[[event]]` with `kind = "flexible"`: a location, or `category` with
+/// `near`, `radius_m`, `max_candidates` (resolved by `evplan enrich`).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "an [[event]] table")]
 pub(super) struct RawFlexible {
@@ -112,6 +113,10 @@ pub(super) struct RawFlexible {
     pub lon: Option<f64>,
     pub place: Option<String>,
     pub candidates: Option<Vec<RawCandidate>>,
+    pub category: Option<String>,
+    pub near: Option<String>,
+    pub radius_m: Option<f64>,
+    pub max_candidates: Option<u32>,
 }
 
 /// An `[[event]]` with `kind = "separator"`.
@@ -150,7 +155,8 @@ location_of!(RawFixed);
 location_of!(RawFlexible);
 location_of!(RawSeparator);
 
-/// One candidate of a typed event: `{ name, lat, lon }` or `{ name?, place }`.
+/// One candidate of a typed event: `{ name, lat, lon }` or `{ name?, place }`,
+/// with an optional `source`.
 #[derive(Debug, Deserialize)]
 #[serde(
     deny_unknown_fields,
@@ -161,6 +167,7 @@ pub(super) struct RawCandidate {
     pub lat: Option<f64>,
     pub lon: Option<f64>,
     pub place: Option<String>,
+    pub source: Option<String>,
 }
 
 /// One `[[station]]`.
@@ -174,6 +181,7 @@ pub(super) struct RawStation {
     pub power_kw: f64,
     pub plugs: Vec<String>,
     pub points: Option<u32>,
+    pub source: Option<String>,
 }
 
 /// `[travel]`: `detour`, or `ids` + `distance_km` + `duration_min`.

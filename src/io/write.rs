@@ -87,6 +87,9 @@ pub fn to_toml(trip: &Trip) -> String {
         if s.points != 1 {
             w.kv("points", s.points.to_string());
         }
+        if let Some(source) = &s.source {
+            w.kv("source", string(source));
+        }
     }
 
     match &trip.travel {
@@ -176,19 +179,33 @@ impl Writer {
                 value.push(']');
                 self.kv("candidates", value);
             }
+            Location::Category(q) => {
+                self.kv("category", string(&q.category));
+                self.kv("near", string(&q.near));
+                self.kv("radius_m", num(q.radius_m));
+                self.kv("max_candidates", q.max_candidates.to_string());
+            }
         }
     }
 }
 
 fn candidate(c: &Candidate) -> String {
+    let source = match &c.source {
+        Some(s) => format!(", source = {}", string(s)),
+        None => String::new(),
+    };
     match &c.site {
         Site::Coord(p) => format!(
-            "{{ name = {}, lat = {}, lon = {} }}",
+            "{{ name = {}, lat = {}, lon = {}{source} }}",
             string(&c.name),
             num(p.lat),
             num(p.lon)
         ),
-        Site::Place(id) => format!("{{ name = {}, place = {} }}", string(&c.name), string(id)),
+        Site::Place(id) => format!(
+            "{{ name = {}, place = {}{source} }}",
+            string(&c.name),
+            string(id)
+        ),
     }
 }
 

@@ -78,7 +78,29 @@ pub enum Location {
     Site(Site),
     /// A typed event: exactly one candidate is visited.
     Candidates(Vec<Candidate>),
+    /// A typed event whose candidates are still to be found in the
+    /// OpenStreetMap index (`evplan enrich`); a trip with one cannot be planned.
+    Category(CategoryQuery),
 }
+
+/// `category = ".."` with `near`, `radius_m` and `max_candidates`: what
+/// `evplan enrich` turns into candidates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CategoryQuery {
+    /// A category name of the index, e.g. `supermarket`.
+    pub category: String,
+    /// The place id around which to look.
+    pub near: String,
+    /// Search radius around `near`, metres (default [`DEFAULT_RADIUS_M`]).
+    pub radius_m: f64,
+    /// Keep at most this many of the nearest matches (default [`DEFAULT_MAX_CANDIDATES`]).
+    pub max_candidates: u32,
+}
+
+/// Default `radius_m` of a category event, metres.
+pub const DEFAULT_RADIUS_M: f64 = 3000.0;
+/// Default `max_candidates` of a category event.
+pub const DEFAULT_MAX_CANDIDATES: u32 = 5;
 
 /// A single site: a named place or coordinates of the event's own.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,4 +118,6 @@ pub struct Candidate {
     pub name: String,
     /// Where.
     pub site: Site,
+    /// Where the candidate came from, e.g. `osm:node/123` (kept, not planned on).
+    pub source: Option<String>,
 }

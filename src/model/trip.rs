@@ -188,6 +188,8 @@ pub struct Station {
     pub plugs: Vec<String>,
     /// Number of charging points.
     pub points: u32,
+    /// Where the station came from, e.g. `osm:way/42` (kept, not planned on).
+    pub source: Option<String>,
 }
 
 /// How travel distance and time between locations are found (DESIGN §2).

@@ -93,6 +93,10 @@ pub enum Action {
     ExportIcs,
     /// Export the plan as a GeoJSON file.
     ExportGeojson,
+    /// Fill category events and add nearby stations from the OSM index.
+    Enrich,
+    /// Search the OSM index for the focused where-line of the event form.
+    SearchPlace,
     /// Move the selection up.
     Up,
     /// Move the selection down.
@@ -234,6 +238,8 @@ pub const BINDABLE: &[(&str, Action, &str, &str)] = &[
     ("import_ics", Action::ImportIcs, "import .ics", "import a calendar (.ics) into the trip"),
     ("export_ics", Action::ExportIcs, "export .ics", "export the plan as a calendar (.ics)"),
     ("export_geojson", Action::ExportGeojson, "export map", "export the plan as GeoJSON (stops, stations, legs)"),
+    ("enrich", Action::Enrich, "enrich", "find category candidates and nearby stations in the OSM index"),
+    ("search_place", Action::SearchPlace, "search", "search the OSM index for the where-line's text"),
     ("up", Action::Up, "up", "move up"),
     ("down", Action::Down, "down", "move down"),
     ("page_up", Action::PageUp, "page up", "move a page up"),

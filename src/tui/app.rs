@@ -12,6 +12,7 @@ mod files;
 mod interop;
 mod mouse;
 mod nav;
+mod osm;
 mod plan;
 mod recover;
 
@@ -338,6 +339,7 @@ impl App {
             Action::ImportIcs => self.open_picker(PickerPurpose::ImportIcs),
             Action::ExportIcs => self.start_export(PickerPurpose::ExportIcs),
             Action::ExportGeojson => self.start_export(PickerPurpose::ExportGeojson),
+            Action::Enrich => self.enrich(),
             _ => return false,
         }
         true

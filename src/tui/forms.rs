@@ -11,6 +11,7 @@
 pub mod event;
 mod input;
 pub mod parse;
+pub mod places;
 pub mod settings;
 
 pub use input::Input;
@@ -127,6 +128,10 @@ pub struct Form {
     pub notes: Vec<String>,
     /// Set when Enter was pressed with errors shown: a second Enter keeps the edit.
     pub armed: bool,
+    /// The open list of place-search matches, if any.
+    pub places: Option<places::PlaceList>,
+    /// Where-line texts and the `source` of the candidate they came from.
+    pub sources: Vec<(String, String)>,
 }
 
 impl Form {
@@ -139,6 +144,8 @@ impl Form {
             focus: 0,
             notes: Vec::new(),
             armed: false,
+            places: None,
+            sources: Vec::new(),
         };
         f.grow_lists();
         f

@@ -12,6 +12,7 @@ pub mod dialogs;
 pub mod legs;
 pub mod map;
 pub mod overlay;
+pub mod places;
 pub mod prefs;
 pub mod results;
 pub mod solver;

@@ -143,6 +143,7 @@ mod tests {
             power_kw: kw,
             plugs: plugs.iter().map(|p| p.to_string()).collect(),
             points,
+            source: None,
         }
     }
 

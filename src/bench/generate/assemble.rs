@@ -317,6 +317,7 @@ fn spec_event(spec: &Spec, id: &str) -> Event {
                         .map(|s| Candidate {
                             name: s.name.clone(),
                             site: site_of(s),
+                            source: None,
                         })
                         .collect(),
                 )

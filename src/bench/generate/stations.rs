@@ -157,6 +157,7 @@ pub(super) fn place(
                 power_kw: power,
                 plugs,
                 points,
+                source: None,
             };
             let origin = StationOrigin {
                 station: String::new(),
@@ -193,6 +194,7 @@ fn anchored(
         power_kw,
         plugs,
         points,
+        source: None,
     };
     let origin = StationOrigin {
         station: String::new(),

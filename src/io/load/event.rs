@@ -6,7 +6,9 @@ use toml::de::DeValue;
 use super::read_value;
 use crate::io::convert::{self, Sink};
 use crate::io::raw::{RawFixed, RawFlexible, RawSeparator};
-use crate::model::{Event, EventKind};
+use crate::model::{
+    CategoryQuery, DEFAULT_MAX_CANDIDATES, DEFAULT_RADIUS_M, Event, EventKind, Location,
+};
 
 /// One `[[event]]`: its kind chooses the fields.
 pub(super) fn event(
@@ -68,7 +70,13 @@ pub(super) fn event(
             let duration = convert::duration(&r.duration, &at("duration"), sink);
             let earliest = convert::opt_datetime(r.earliest.as_ref(), &at("earliest"), sink);
             let latest = convert::opt_datetime(r.latest.as_ref(), &at("latest"), sink);
-            let location = convert::location(r.location(), path, place_name, sink);
+            let location = match &r.category {
+                Some(category) => category_query(&r, category, path, sink),
+                None => {
+                    no_query_fields(&r, path, sink);
+                    convert::location(r.location(), path, place_name, sink)
+                }
+            };
             let kind = EventKind::Flexible {
                 duration: duration?,
                 earliest: earliest?,
@@ -107,4 +115,50 @@ pub(super) fn event(
         id,
         kind,
     })
+}
+
+/// `category` with `near`, `radius_m`, `max_candidates`, instead of a location.
+fn category_query(
+    r: &RawFlexible,
+    category: &str,
+    path: &str,
+    sink: &mut Sink<'_>,
+) -> Option<Location> {
+    const HINT: &str = "give either category + near (evplan enrich finds the candidates) \
+                        or a location: lat/lon, place or candidates";
+    let other = [
+        (r.lat.is_some() || r.lon.is_some(), "coordinates"),
+        (r.place.is_some(), "a place"),
+        (r.candidates.is_some(), "candidates"),
+    ];
+    if let Some((_, what)) = other.iter().find(|(given, _)| *given) {
+        let message = format!("both a category and {what} are given");
+        sink.push(&format!("{path}.category"), "E007", message, HINT);
+        return None;
+    }
+    let Some(near) = &r.near else {
+        let hint = "add near = \"PLACE_ID\": the place around which to look";
+        sink.push(path, "E004", "missing field `near`", hint);
+        return None;
+    };
+    Some(Location::Category(CategoryQuery {
+        category: category.to_string(),
+        near: near.clone(),
+        radius_m: r.radius_m.unwrap_or(DEFAULT_RADIUS_M),
+        max_candidates: r.max_candidates.unwrap_or(DEFAULT_MAX_CANDIDATES),
+    }))
+}
+
+/// `near`, `radius_m` and `max_candidates` only go with `category`.
+fn no_query_fields(r: &RawFlexible, path: &str, sink: &mut Sink<'_>) {
+    let given = [
+        (r.near.is_some(), "near"),
+        (r.radius_m.is_some(), "radius_m"),
+        (r.max_candidates.is_some(), "max_candidates"),
+    ];
+    for (_, field) in given.iter().filter(|(g, _)| *g) {
+        let message = format!("`{field}` is given without `category`");
+        let hint = "add category = \"..\" (e.g. \"supermarket\") or remove it";
+        sink.push(&format!("{path}.{field}"), "E007", message, hint);
+    }
 }

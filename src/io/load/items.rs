@@ -306,6 +306,7 @@ fn station(s: RawStation) -> Station {
         power_kw: s.power_kw,
         plugs: s.plugs,
         points: s.points.unwrap_or(1),
+        source: s.source,
     }
 }
 

@@ -88,6 +88,7 @@ fn trip() -> Trip {
             power_kw: 50.0,
             plugs: vec!["CCS".into()],
             points: 2,
+            source: None,
         }],
         travel: None,
     }
@@ -207,10 +208,12 @@ fn the_matrix_must_cover_every_location() {
                 Candidate {
                     name: "x".into(),
                     site: Site::Coord(Coord { lat: 1.0, lon: 1.0 }),
+                    source: None,
                 },
                 Candidate {
                     name: "y".into(),
                     site: Site::Place("nowhere".into()),
+                    source: None,
                 },
             ]),
         },

@@ -73,7 +73,7 @@ impl App {
     }
 
     /// Parses the form and puts the validator's messages under its fields; the number of errors.
-    fn check_form(&self, form: &mut Form) -> usize {
+    pub(super) fn check_form(&self, form: &mut Form) -> usize {
         let built = form.build(&self.trip);
         let issues = built.as_ref().map(validate).unwrap_or_default();
         form.show_issues(&built, &issues)
@@ -81,6 +81,12 @@ impl App {
 
     /// Form actions: edit, check, keep or cancel.
     pub(super) fn on_form(&mut self, mut form: Form, action: Action) {
+        if let Some(keep) = self.form_osm(&mut form, &action) {
+            if keep {
+                self.overlay = Some(Overlay::Form(form));
+            }
+            return;
+        }
         match form.handle(&action) {
             FormEvent::Cancel => return,
             FormEvent::None => {}

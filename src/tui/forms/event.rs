@@ -6,14 +6,15 @@
 use chrono::NaiveDateTime;
 
 use super::parse::{self, fmt_candidate, fmt_datetime, fmt_duration, fmt_site};
+use super::places::{fmt_category, parse_category};
 use super::{Field, Form, FormKind, default_date};
 use crate::model::{Candidate, Event, EventKind, Location, Site, Trip};
 
 /// The kinds, as the choice field shows them.
 pub const KINDS: &[&str] = &["fixed", "flexible", "separator"];
 
-const WHERE_HINT: &str =
-    "a place id (home), `lat, lon`, or `Name @ place-or-lat,lon` per candidate";
+const WHERE_HINT: &str = "a place id, `lat, lon`, `Name @ place-or-lat,lon` per candidate, \
+     or `category supermarket near home`; Ctrl-F searches the OSM index";
 const TIME_HINT: &str = "2026-12-14 09:00, or 09:00 on the first day";
 const OPT_TIME_HINT: &str = "2026-12-14 09:00, 09:00 on the first day, or empty for none";
 const DUR_HINT: &str = "45m, 1h 30m, 2h (a bare number is minutes)";
@@ -55,7 +56,15 @@ pub fn form(trip: &Trip, index: Option<usize>, insert_at: usize, kind: &str) -> 
     let lines: Vec<String> = match event.map(Event::location) {
         Some(Location::Site(s)) => vec![fmt_site(s)],
         Some(Location::Candidates(cs)) => cs.iter().map(fmt_candidate).collect(),
+        Some(Location::Category(q)) => vec![fmt_category(q)],
         None => vec![trip.start.place.clone()],
+    };
+    let sources: Vec<(String, String)> = match event.map(Event::location) {
+        Some(Location::Candidates(cs)) => cs
+            .iter()
+            .filter_map(|c| Some((fmt_candidate(c), c.source.clone()?)))
+            .collect(),
+        _ => Vec::new(),
     };
     for (k, line) in lines.into_iter().enumerate() {
         fields.push(Field::text(
@@ -65,7 +74,9 @@ pub fn form(trip: &Trip, index: Option<usize>, insert_at: usize, kind: &str) -> 
             WHERE_HINT,
         ));
     }
-    Form::new(FormKind::Event { index, insert_at }, title, fields)
+    let mut form = Form::new(FormKind::Event { index, insert_at }, title, fields);
+    form.sources = sources;
+    form
 }
 
 /// The time fields of a kind, from the event when it is of that kind, else defaults.
@@ -309,10 +320,25 @@ fn set_location(kind: &mut EventKind, loc: Location) {
 /// The location of the where-lines.
 fn location(form: &Form, trip: &Trip, errors: &mut Vec<(usize, String)>) -> Option<Location> {
     let lines = form.list("where");
-    let mut parsed: Vec<(Option<String>, Site)> = Vec::new();
+    if let [(i, text)] = lines.as_slice()
+        && let Some(q) = parse_category(text)
+    {
+        return match q {
+            Ok(q) if form.value("kind") == "flexible" => Some(Location::Category(q)),
+            Ok(_) => {
+                errors.push((*i, "only a flexible event can have a category".into()));
+                None
+            }
+            Err(e) => {
+                errors.push((*i, e));
+                None
+            }
+        };
+    }
+    let mut parsed: Vec<(Option<String>, Site, Option<String>)> = Vec::new();
     for &(i, text) in &lines {
         match parse::where_line(text, trip) {
-            Ok(p) => parsed.push(p),
+            Ok((name, site)) => parsed.push((name, site, form.source_of(text))),
             Err(e) => errors.push((i, e)),
         }
     }
@@ -332,15 +358,16 @@ fn location(form: &Form, trip: &Trip, errors: &mut Vec<(usize, String)>) -> Opti
             ));
             None
         }
-        [(None, site)] => Some(Location::Site(site.clone())),
+        [(None, site, _)] => Some(Location::Site(site.clone())),
         many => Some(Location::Candidates(
             many.iter()
-                .map(|(name, site)| Candidate {
+                .map(|(name, site, source)| Candidate {
                     name: name
                         .clone()
                         .filter(|n| !n.is_empty())
                         .unwrap_or_else(|| fmt_site(site)),
                     site: site.clone(),
+                    source: source.clone(),
                 })
                 .collect(),
         )),

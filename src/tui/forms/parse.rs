@@ -253,6 +253,7 @@ pub fn station(text: &str) -> Result<Station, String> {
         power_kw,
         plugs,
         points,
+        source: None,
     })
 }
 

@@ -362,7 +362,14 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Option<(u16, u16)> {
                 .render(inner, buf);
             None
         }
-        Some(Overlay::Form(f)) => render_form(f, area, buf),
+        Some(Overlay::Form(f)) => match &f.places {
+            Some(list) => {
+                render_form(f, area, buf);
+                super::places::render_places(list, area, buf);
+                None
+            }
+            None => render_form(f, area, buf),
+        },
         Some(Overlay::Picker(p)) => render_picker(app, p, area, buf),
         Some(Overlay::ConfirmQuit) => {
             let r = centered(area, 64, 6);

@@ -36,6 +36,7 @@ fn station(id: &str, c: Coord, kw: f64, plugs: &[&str], points: u32) -> Station 
         power_kw: kw,
         plugs,
         points,
+        source: None,
     }
 }
 
@@ -92,10 +93,12 @@ pub fn matrix_trip() -> Trip {
             Candidate {
                 name: "Market Nord".into(),
                 site: Site::Coord(coord(49.031, 12.110)),
+                source: None,
             },
             Candidate {
                 name: "Mall".into(),
                 site: Site::Place("mall".into()),
+                source: None,
             },
         ]),
     };
