@@ -36,4 +36,16 @@ if ls fuzz/artifacts/parse/crash-* fuzz/artifacts/parse/timeout-* fuzz/artifacts
     echo "fuzzing found inputs that fail: fuzz/artifacts/parse/ — add each as a regression test"
     exit 1
 fi
+echo "== fuzzing the .osm.pbf reader for ${FUZZ_SECONDS} s"
+mkdir -p fuzz/corpus/pbf
+cp tests/data/osm/*.osm.pbf tests/data/osm/hostile/*.osm.pbf fuzz/corpus/pbf/
+(
+    cd fuzz
+    cargo fuzz run -s none pbf corpus/pbf -- \
+        -max_total_time="$FUZZ_SECONDS" -max_len=65536 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+) 2>&1 | tee "$LOG_DIR/fuzz-pbf.log" | grep -E "^#[0-9]+ +(pulse|DONE)|^stat::|crash|Timeout|panicked" || true
+if ls fuzz/artifacts/pbf/crash-* fuzz/artifacts/pbf/timeout-* fuzz/artifacts/pbf/oom-* >/dev/null 2>&1; then
+    echo "fuzzing found inputs that fail: fuzz/artifacts/pbf/ — add each to tests/data/osm/hostile/"
+    exit 1
+fi
 echo "nightly: all green (logs in $LOG_DIR)"

@@ -383,6 +383,7 @@ fn the_largest_trips_validate_within_the_location_limit() {
             .map(|e| match e.location() {
                 Location::Candidates(cs) => cs.len(),
                 Location::Site(_) => 1,
+                Location::Category(_) => unreachable!("the generator makes no category events"),
             })
             .sum();
         let count = t.places.len() + sites + t.stations.len();

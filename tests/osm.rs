@@ -13,7 +13,9 @@ use evplan::osm::{self, Categories, Index, OsmError};
 mod cli;
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/osm").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/osm")
+        .join(name)
 }
 
 /// Builds the index of `extract` in `dir`.
@@ -32,8 +34,11 @@ const HOME: Coord = Coord {
     lon: 11.0,
 };
 
-/// (osm, class, power, plugs, points, access) of every station in reach of the office.
-fn stations(index: &Index) -> Vec<(String, Option<u32>, f64, String, u32, Option<String>)> {
+/// (osm, class, power, plugs, points, access) of a station row.
+type Row = (String, Option<u32>, f64, String, u32, Option<String>);
+
+/// Every station in reach of the office.
+fn stations(index: &Index) -> Vec<Row> {
     let mut out: Vec<_> = index
         .stations_near(OFFICE, 10_000.0)
         .expect("query")
@@ -47,10 +52,17 @@ fn stations(index: &Index) -> Vec<(String, Option<u32>, f64, String, u32, Option
     out
 }
 
-fn expected_stations() -> Vec<(String, Option<u32>, f64, String, u32, Option<String>)> {
+fn expected_stations() -> Vec<Row> {
     let row = |osm: &str, class, kw, plugs: &str, points, access: Option<&str>| {
         let access = access.map(str::to_string);
-        (osm.to_string(), class, kw, plugs.to_string(), points, access)
+        (
+            osm.to_string(),
+            class,
+            kw,
+            plugs.to_string(),
+            points,
+            access,
+        )
     };
     let mut v = vec![
         row("node/1", None, 22.0, "Type2", 2, None),
@@ -80,7 +92,11 @@ fn every_charging_tag_form_is_read() {
     let (x, index) = build(&data("tags.osm.pbf"), dir.path());
     assert_eq!(stations(&index), expected_stations());
     let skipped: Vec<(Skip, u64)> = x.skipped.into_iter().collect();
-    let want = vec![(Skip::NoSockets, 1), (Skip::NoPower, 1), (Skip::NotForCars, 1)];
+    let want = vec![
+        (Skip::NoSockets, 1),
+        (Skip::NoPower, 1),
+        (Skip::NotForCars, 1),
+    ];
     assert_eq!(skipped, want);
     // The bakery way names a node the extract lacks.
     assert_eq!(x.ways_without_nodes, 1);
@@ -104,8 +120,16 @@ fn a_way_is_placed_at_the_mean_of_its_nodes() {
         .iter()
         .find(|(s, _)| s.osm.to_string() == "way/100")
         .expect("the station way");
-    assert!((way.0.coord.lat - 48.0080).abs() < 1e-9, "{:?}", way.0.coord);
-    assert!((way.0.coord.lon - 11.0044).abs() < 1e-9, "{:?}", way.0.coord);
+    assert!(
+        (way.0.coord.lat - 48.0080).abs() < 1e-9,
+        "{:?}",
+        way.0.coord
+    );
+    assert!(
+        (way.0.coord.lon - 11.0044).abs() < 1e-9,
+        "{:?}",
+        way.0.coord
+    );
     assert_eq!(way.0.name.as_deref(), Some("Parkplatz West"));
 }
 
@@ -113,7 +137,9 @@ fn a_way_is_placed_at_the_mean_of_its_nodes() {
 fn places_by_category_nearest_first_within_the_radius() {
     let dir = tempfile::tempdir().expect("tempdir");
     let (_, index) = build(&data("tags.osm.pbf"), dir.path());
-    let found = index.places_near("supermarket", HOME, 3000.0).expect("query");
+    let found = index
+        .places_near("supermarket", HOME, 3000.0)
+        .expect("query");
     let ids: Vec<String> = found.iter().map(|(p, _)| p.osm.to_string()).collect();
     assert_eq!(ids, ["node/202", "node/200", "way/201"]);
     assert!(found.windows(2).all(|w| w[0].1 <= w[1].1));
@@ -136,15 +162,26 @@ fn places_by_category_nearest_first_within_the_radius() {
 fn user_categories_extend_the_table() {
     let dir = tempfile::tempdir().expect("tempdir");
     let file = dir.path().join("cats.toml");
-    std::fs::write(&file, "bench = [\"amenity=bench\"]\nsupermarket = [\"shop=convenience\"]\n")
-        .expect("write");
+    std::fs::write(
+        &file,
+        "bench = [\"amenity=bench\"]\nsupermarket = [\"shop=convenience\"]\n",
+    )
+    .expect("write");
     let table = Categories::builtin().with_file(&file).expect("table");
     let out = dir.path().join("index.sqlite");
     osm::build_index(&data("tags.osm.pbf"), &table, &out).expect("builds");
     let index = Index::open(&out).expect("opens");
-    assert_eq!(index.places_near("bench", HOME, 3000.0).expect("q").len(), 1);
+    assert_eq!(
+        index.places_near("bench", HOME, 3000.0).expect("q").len(),
+        1
+    );
     // The user's entry replaced the built-in supermarket tags.
-    assert!(index.places_near("supermarket", HOME, 3000.0).expect("q").is_empty());
+    assert!(
+        index
+            .places_near("supermarket", HOME, 3000.0)
+            .expect("q")
+            .is_empty()
+    );
     let bad = dir.path().join("bad.toml");
     std::fs::write(&bad, "bench = [\"amenity\"]\n").expect("write");
     let err = Categories::builtin().with_file(&bad).expect_err("bad tag");
@@ -186,11 +223,22 @@ fn hostile_files_are_errors_and_leave_no_index() {
         let got = osm::build_index(&file, &Categories::builtin(), &out);
         let name = file.file_name().map(|n| n.to_string_lossy().into_owned());
         let name = name.unwrap_or_default();
+        // Blocks that are well framed but inconsistent inside: the PBF reader
+        // reads what it can (dense arrays to the shortest, unknown strings
+        // dropped); nothing of interest comes out, and nothing panics.
+        if ["dense-mismatch.osm.pbf", "way-bad-string-index.osm.pbf"].contains(&name.as_str()) {
+            let x = got.unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(x.stations.is_empty() && x.places.is_empty(), "{name}");
+            std::fs::remove_file(&out).expect("remove");
+            continue;
+        }
         let err = got.expect_err(&name);
         assert!(!out.exists(), "{name}: an index was written");
         let text = err.to_string();
         let kind_ok = match name.as_str() {
-            n if n.starts_with("truncated") => matches!(err, OsmError::Frame(FrameError::Truncated { .. })),
+            n if n.starts_with("truncated") => {
+                matches!(err, OsmError::Frame(FrameError::Truncated { .. }))
+            }
             "empty.osm.pbf" => matches!(err, OsmError::Frame(FrameError::Empty)),
             "huge-raw-size.osm.pbf" => text.contains("raw_size of 2147483647"),
             "huge-datasize.osm.pbf" => text.contains("a blob of 2147483647"),
@@ -199,7 +247,10 @@ fn hostile_files_are_errors_and_leave_no_index() {
             _ => true,
         };
         assert!(kind_ok, "{name}: {text}");
-        assert!(text.starts_with("not a readable .osm.pbf file"), "{name}: {text}");
+        assert!(
+            text.starts_with("not a readable .osm.pbf file"),
+            "{name}: {text}"
+        );
     }
 }
 
@@ -219,8 +270,20 @@ fn a_missing_or_foreign_index_is_a_clear_error() {
 fn the_shared_real_extracts_index() {
     let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/osm");
     for (file, at) in [
-        ("monaco-2016-03-05.osm.pbf", Coord { lat: 43.7384, lon: 7.4246 }),
-        ("harrisburg.osm.pbf", Coord { lat: 40.2600, lon: -76.8000 }),
+        (
+            "monaco-2016-03-05.osm.pbf",
+            Coord {
+                lat: 43.7384,
+                lon: 7.4246,
+            },
+        ),
+        (
+            "harrisburg.osm.pbf",
+            Coord {
+                lat: 40.2600,
+                lon: -76.8000,
+            },
+        ),
     ] {
         let path = shared.join(file);
         if !path.is_file() {

@@ -120,10 +120,16 @@ pub fn osm(cmd: &OsmCommand) -> i32 {
                 println!("skipped {n} charging site(s): {}", skip_text(*why));
             }
             if x.bad_positions > 0 {
-                println!("skipped {} element(s) with a position out of range", x.bad_positions);
+                println!(
+                    "skipped {} element(s) with a position out of range",
+                    x.bad_positions
+                );
             }
             if x.ways_without_nodes > 0 {
-                println!("skipped {} way(s) whose nodes are not in the extract", x.ways_without_nodes);
+                println!(
+                    "skipped {} way(s) whose nodes are not in the extract",
+                    x.ways_without_nodes
+                );
             }
             EXIT_OK
         }
@@ -137,7 +143,9 @@ pub fn osm(cmd: &OsmCommand) -> i32 {
 fn skip_text(why: osm::tags::Skip) -> &'static str {
     match why {
         osm::tags::Skip::NoSockets => "no socket:<type> tag, so the plugs are unknown",
-        osm::tags::Skip::NoPower => "no readable power (socket:<type>:output, charging_station:output, maxpower)",
+        osm::tags::Skip::NoPower => {
+            "no readable power (socket:<type>:output, charging_station:output, maxpower)"
+        }
         osm::tags::Skip::NotForCars => "motorcar=no",
     }
 }
@@ -218,7 +226,11 @@ pub fn places(cmd: &PlacesCommand) -> i32 {
                     .distance_m
                     .map(|m| format!("  {:.0} m", m))
                     .unwrap_or_default();
-                let address = if h.address.is_empty() { "-" } else { &h.address };
+                let address = if h.address.is_empty() {
+                    "-"
+                } else {
+                    &h.address
+                };
                 println!(
                     "{}  [{}]  {}  {:.6},{:.6}{dist}  osm:{}",
                     h.name,

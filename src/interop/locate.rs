@@ -41,13 +41,13 @@ pub fn location(trip: &Trip, id: &str) -> Option<Point> {
         let k: usize = k.parse().ok()?;
         return match trip.event(ev)?.location() {
             Location::Candidates(c) => c.get(k).and_then(|c| site(trip, &c.site, &c.name)),
-            Location::Site(_) => None,
+            Location::Site(_) | Location::Category(_) => None,
         };
     }
     let ev = trip.event(id)?;
     match ev.location() {
         Location::Site(s) => site(trip, s, &ev.name),
-        Location::Candidates(_) => None,
+        Location::Candidates(_) | Location::Category(_) => None,
     }
 }
 

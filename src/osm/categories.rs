@@ -44,8 +44,9 @@ impl Categories {
     /// The built-in table.
     pub fn builtin() -> Categories {
         // The built-in table is part of the build and covered by a test.
-        Self::parse(BUILTIN, "assets/osm-categories.toml")
-            .unwrap_or(Categories { table: BTreeMap::new() })
+        Self::parse(BUILTIN, "assets/osm-categories.toml").unwrap_or(Categories {
+            table: BTreeMap::new(),
+        })
     }
 
     /// A table from TOML text; `file` names it in errors.
@@ -54,12 +55,17 @@ impl Categories {
             file: file.to_string(),
             message,
         };
-        let raw: BTreeMap<String, Vec<String>> = toml::from_str(text)
-            .map_err(|e| err(format!("{e}expected lines like supermarket = [\"shop=supermarket\"]")))?;
+        let raw: BTreeMap<String, Vec<String>> = toml::from_str(text).map_err(|e| {
+            err(format!(
+                "{e}expected lines like supermarket = [\"shop=supermarket\"]"
+            ))
+        })?;
         let mut table = BTreeMap::new();
         for (name, tags) in raw {
             if name.is_empty() || tags.is_empty() {
-                return Err(err(format!("category \"{name}\" needs a name and at least one tag")));
+                return Err(err(format!(
+                    "category \"{name}\" needs a name and at least one tag"
+                )));
             }
             let mut pairs = Vec::new();
             for tag in tags {

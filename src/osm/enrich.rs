@@ -42,9 +42,7 @@ pub struct Summary {
 #[derive(Debug, thiserror::Error)]
 pub enum EnrichError {
     /// The event names a category the index does not have.
-    #[error(
-        "event \"{event}\": unknown category \"{category}\" (E042); the index knows: {known}"
-    )]
+    #[error("event \"{event}\": unknown category \"{category}\" (E042); the index knows: {known}")]
     UnknownCategory {
         /// The event id.
         event: String,
@@ -212,5 +210,6 @@ fn same(known: &Station, new: &Station) -> bool {
     let same_power = (known.power_kw - new.power_kw).abs() < 0.05;
     known.id == new.id
         || (known.source.is_some() && known.source == new.source && same_power)
-        || (same_power && crate::travel::haversine_km(known.coord, new.coord) * 1000.0 < SAME_SITE_M)
+        || (same_power
+            && crate::travel::haversine_km(known.coord, new.coord) * 1000.0 < SAME_SITE_M)
 }

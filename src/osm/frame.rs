@@ -84,7 +84,12 @@ pub fn check(r: &mut dyn Read) -> Result<Framing, FrameError> {
         }
         let header_len = u32::from_be_bytes(len);
         if header_len >= MAX_HEADER {
-            return Err(too_big(at, "a header", header_len.into(), MAX_HEADER.into()));
+            return Err(too_big(
+                at,
+                "a header",
+                header_len.into(),
+                MAX_HEADER.into(),
+            ));
         }
         read_exact(r, &mut buf, header_len as usize, at, "the blob header")?;
         let header = parse_header(&buf).map_err(|what| malformed(at, what))?;
@@ -253,7 +258,10 @@ fn read_exact(
     buf.resize(n, 0);
     let got = read_up_to(r, buf)?;
     if got < n {
-        return Err(truncated(at, &format!("{what} claims {n} bytes, {got} remain")));
+        return Err(truncated(
+            at,
+            &format!("{what} claims {n} bytes, {got} remain"),
+        ));
     }
     Ok(())
 }

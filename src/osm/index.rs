@@ -78,9 +78,8 @@ fn fill(tmp: &Path, x: &Extract, categories: &Categories, source: &str) -> Resul
         meta.execute(params!["categories", categories.to_toml()])?;
         meta.execute(params!["stations", x.stations.len().to_string()])?;
         meta.execute(params!["places", x.places.len().to_string()])?;
-        let mut st = t.prepare(
-            "INSERT INTO station VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
-        )?;
+        let mut st =
+            t.prepare("INSERT INTO station VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)")?;
         let mut st_box = t.prepare("INSERT INTO station_box VALUES (?1, ?2, ?2, ?3, ?3)")?;
         for (i, s) in x.stations.iter().enumerate() {
             let id = i as i64 + 1;
@@ -155,7 +154,9 @@ impl Index {
         };
         let format = meta("format")?;
         if format != FORMAT {
-            return Err(bad(&format!("format \"{format}\", this evplan reads \"{FORMAT}\"")));
+            return Err(bad(&format!(
+                "format \"{format}\", this evplan reads \"{FORMAT}\""
+            )));
         }
         let categories = Categories::parse(&meta("categories")?, &name.to_string())?;
         Ok(Index {
@@ -176,7 +177,11 @@ impl Index {
     }
 
     /// Stations within `radius_m` of `at`, nearest first (ties by OSM id, class).
-    pub fn stations_near(&self, at: Coord, radius_m: f64) -> Result<Vec<(StationRec, f64)>, OsmError> {
+    pub fn stations_near(
+        &self,
+        at: Coord,
+        radius_m: f64,
+    ) -> Result<Vec<(StationRec, f64)>, OsmError> {
         let [a, b, c, d] = bbox(at, radius_m);
         let mut q = self.db.prepare(
             "SELECT s.osm, s.class, s.name, s.operator, s.lat, s.lon, s.power_kw, s.plugs,
@@ -192,7 +197,10 @@ impl Index {
                     class: r.get(1)?,
                     name: r.get(2)?,
                     operator: r.get(3)?,
-                    coord: Coord { lat: r.get(4)?, lon: r.get(5)? },
+                    coord: Coord {
+                        lat: r.get(4)?,
+                        lon: r.get(5)?,
+                    },
                     power_kw: r.get(6)?,
                     plugs: split_plugs(&r.get::<_, String>(7)?),
                     points: r.get(8)?,
@@ -209,7 +217,11 @@ impl Index {
                 out.push((s, m));
             }
         }
-        out.sort_by(|x, y| x.1.total_cmp(&y.1).then(x.0.osm.cmp(&y.0.osm)).then(x.0.class.cmp(&y.0.class)));
+        out.sort_by(|x, y| {
+            x.1.total_cmp(&y.1)
+                .then(x.0.osm.cmp(&y.0.osm))
+                .then(x.0.class.cmp(&y.0.class))
+        });
         Ok(out)
     }
 
@@ -253,7 +265,10 @@ impl Index {
                     category: r.get(1)?,
                     name: r.get(2)?,
                     address: r.get(3)?,
-                    coord: Coord { lat: r.get(4)?, lon: r.get(5)? },
+                    coord: Coord {
+                        lat: r.get(4)?,
+                        lon: r.get(5)?,
+                    },
                 },
             ))
         })?;
@@ -268,13 +283,19 @@ impl Index {
 
     fn osm_ref(&self, text: &str) -> Result<OsmRef, OsmError> {
         OsmRef::parse(text).ok_or_else(|| {
-            OsmError::Index(format!("{}: damaged (osm id \"{text}\")", self.path.display()))
+            OsmError::Index(format!(
+                "{}: damaged (osm id \"{text}\")",
+                self.path.display()
+            ))
         })
     }
 }
 
 fn split_plugs(text: &str) -> Vec<String> {
-    text.split(',').filter(|s| !s.is_empty()).map(str::to_string).collect()
+    text.split(',')
+        .filter(|s| !s.is_empty())
+        .map(str::to_string)
+        .collect()
 }
 
 /// [min_lat, max_lat, min_lon, max_lon] of a circle, a little generous.

@@ -59,7 +59,10 @@ where
         .par_map_reduce(|el| feature(el, matcher), Vec::new, concat)
         .map_err(pbf)?;
     features.sort_by_key(|f| f.osm);
-    let needed: HashSet<i64> = features.iter().flat_map(|f| f.refs.iter().copied()).collect();
+    let needed: HashSet<i64> = features
+        .iter()
+        .flat_map(|f| f.refs.iter().copied())
+        .collect();
     let nodes: HashMap<i64, Coord> = if needed.is_empty() {
         HashMap::new()
     } else {

@@ -69,7 +69,9 @@ pub fn plug_name(socket: &str) -> String {
 pub fn power_kw(text: &str) -> Option<f64> {
     text.split(';')
         .filter_map(|one| one_power_kw(one.trim()))
-        .fold(None, |best: Option<f64>, p| Some(best.map_or(p, |b| b.max(p))))
+        .fold(None, |best: Option<f64>, p| {
+            Some(best.map_or(p, |b| b.max(p)))
+        })
 }
 
 fn one_power_kw(text: &str) -> Option<f64> {
@@ -104,7 +106,9 @@ fn count(text: &str) -> Option<u32> {
 /// site of one class has `capacity` points if given, else the socket counts'
 /// sum; several classes each have their own socket counts. Sockets without a
 /// readable power are dropped when other sockets have one.
-pub fn classes<'a>(tags: impl Iterator<Item = (&'a str, &'a str)> + Clone) -> Result<Vec<Class>, Skip> {
+pub fn classes<'a>(
+    tags: impl Iterator<Item = (&'a str, &'a str)> + Clone,
+) -> Result<Vec<Class>, Skip> {
     let get = |key: &str| tags.clone().find(|(k, _)| *k == key).map(|(_, v)| v);
     if get("motorcar") == Some("no") {
         return Err(Skip::NotForCars);
@@ -179,7 +183,10 @@ pub fn address<'a>(tags: impl Iterator<Item = (&'a str, &'a str)> + Clone) -> St
     if let Some(full) = get("addr:full") {
         return full.to_string();
     }
-    let street = [get("addr:street").or(get("addr:place")), get("addr:housenumber")];
+    let street = [
+        get("addr:street").or(get("addr:place")),
+        get("addr:housenumber"),
+    ];
     let town = [get("addr:postcode"), get("addr:city")];
     let join = |parts: [Option<&str>; 2]| parts.into_iter().flatten().collect::<Vec<_>>().join(" ");
     [join(street), join(town)]

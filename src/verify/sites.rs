@@ -59,6 +59,8 @@ pub(super) fn resolve<'t>(trip: &'t Trip, event: &'t Event, id: &str) -> Option<
                 .then(|| place_loc(trip, id))
                 .flatten()
         }
+        // Not plannable: a plan can name no location of it.
+        Location::Category(_) => None,
     }
 }
 

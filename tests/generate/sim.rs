@@ -35,7 +35,7 @@ pub fn location_ids(t: &Trip) -> Vec<String> {
     for e in &t.events {
         match e.location() {
             Location::Site(Site::Coord(_)) => ids.push(e.id.clone()),
-            Location::Site(Site::Place(_)) => {}
+            Location::Site(Site::Place(_)) | Location::Category(_) => {}
             Location::Candidates(c) => ids.extend((0..c.len()).map(|k| format!("{}#{k}", e.id))),
         }
     }

@@ -36,7 +36,10 @@ fn index(dir: &Path) -> String {
     let (stdout, stderr) = text(&o);
     assert!(o.status.success(), "{stdout}{stderr}");
     assert!(stdout.contains("16 station rows"), "{stdout}");
-    assert!(stdout.contains("skipped 1 charging site(s): motorcar=no"), "{stdout}");
+    assert!(
+        stdout.contains("skipped 1 charging site(s): motorcar=no"),
+        "{stdout}"
+    );
     out.to_string_lossy().into_owned()
 }
 
@@ -74,10 +77,19 @@ fn enrich_finds_candidates_and_stations_and_the_result_plans() {
     let (stdout, stderr) = text(&o);
     assert!(o.status.success(), "{stdout}{stderr}");
     assert!(stdout.contains("groceries: 3 candidate(s)"), "{stdout}");
-    assert!(stdout.contains("11 station(s) added, 1 already in the trip"), "{stdout}");
-    assert_eq!(std::fs::read_to_string(&trip).expect("trip"), errands(), "input kept");
+    assert!(
+        stdout.contains("11 station(s) added, 1 already in the trip"),
+        "{stdout}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&trip).expect("trip"),
+        errands(),
+        "input kept"
+    );
 
-    let enriched = evplan::io::load(&out).expect("the enriched trip loads").trip;
+    let enriched = evplan::io::load(&out)
+        .expect("the enriched trip loads")
+        .trip;
     let groceries = enriched.event("groceries").expect("groceries");
     let Location::Candidates(cs) = groceries.location() else {
         panic!("not resolved: {:?}", groceries.location());
@@ -95,7 +107,11 @@ fn enrich_finds_candidates_and_stations_and_the_result_plans() {
     assert!(matches!(cs[1].site, Site::Coord(c) if c.lat == 48.005 && c.lon == 11.0));
 
     let mut ids: Vec<&str> = enriched.stations.iter().map(|s| s.id.as_str()).collect();
-    assert_eq!(ids.remove(0), "my-rathaus", "the trip's own station stays first");
+    assert_eq!(
+        ids.remove(0),
+        "my-rathaus",
+        "the trip's own station stays first"
+    );
     ids.sort();
     let want = [
         "osm-node-13-2.3kw",
@@ -110,12 +126,21 @@ fn enrich_finds_candidates_and_stations_and_the_result_plans() {
         "osm-way-100-22kw",
         "osm-way-100-50kw",
     ];
-    assert_eq!(ids, want, "private, no and customers left out; node/1 is my-rathaus");
-    let hub = enriched.stations.iter().find(|s| s.id == "osm-node-2-150kw");
+    assert_eq!(
+        ids, want,
+        "private, no and customers left out; node/1 is my-rathaus"
+    );
+    let hub = enriched
+        .stations
+        .iter()
+        .find(|s| s.id == "osm-node-2-150kw");
     let hub = hub.expect("hub");
     assert_eq!(hub.source.as_deref(), Some("osm:node/2"));
     assert_eq!(hub.name, "Hub Mitte (150 kW)");
-    assert_eq!((hub.points, hub.plugs.clone()), (2, vec!["CCS".to_string()]));
+    assert_eq!(
+        (hub.points, hub.plugs.clone()),
+        (2, vec!["CCS".to_string()])
+    );
 
     // The saved file reads back to the same trip, and plans.
     let again = evplan::io::parse(&evplan::io::to_toml(&enriched), "again").expect("parse");
@@ -130,10 +155,20 @@ fn enrich_finds_candidates_and_stations_and_the_result_plans() {
 
     // Enriching again adds nothing and changes nothing.
     let twice = dir.path().join("twice.toml");
-    let o = evplan(&["enrich", out_s, "--osm", &idx, "-o", twice.to_str().expect("utf-8")]);
+    let o = evplan(&[
+        "enrich",
+        out_s,
+        "--osm",
+        &idx,
+        "-o",
+        twice.to_str().expect("utf-8"),
+    ]);
     let (stdout, stderr) = text(&o);
     assert!(o.status.success(), "{stderr}");
-    assert!(stdout.contains("0 station(s) added, 12 already in the trip"), "{stdout}");
+    assert!(
+        stdout.contains("0 station(s) added, 12 already in the trip"),
+        "{stdout}"
+    );
     let twice = evplan::io::load(&twice).expect("loads").trip;
     assert_eq!(twice, enriched);
 }
@@ -161,10 +196,20 @@ fn no_candidate_in_the_radius_names_the_event_and_writes_nothing() {
     let small = errands().replace("max_candidates = 3", "max_candidates = 3\nradius_m = 100");
     let trip = copy_trip(dir.path(), &small);
     let out = dir.path().join("out.toml");
-    let o = evplan(&["enrich", &trip, "--osm", &idx, "-o", out.to_str().expect("utf-8")]);
+    let o = evplan(&[
+        "enrich",
+        &trip,
+        "--osm",
+        &idx,
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
     let (_, err) = text(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("event \"groceries\": no supermarket within 100 m of \"home\""), "{err}");
+    assert!(
+        err.contains("event \"groceries\": no supermarket within 100 m of \"home\""),
+        "{err}"
+    );
     assert!(!out.exists());
     assert_eq!(std::fs::read_to_string(&trip).expect("trip"), small);
 }
@@ -173,7 +218,10 @@ fn no_candidate_in_the_radius_names_the_event_and_writes_nothing() {
 fn an_unknown_category_lists_the_known_ones() {
     let dir = tempfile::tempdir().expect("tempdir");
     let idx = index(dir.path());
-    let trip = copy_trip(dir.path(), &errands().replace("\"supermarket\"", "\"spaceport\""));
+    let trip = copy_trip(
+        dir.path(),
+        &errands().replace("\"supermarket\"", "\"spaceport\""),
+    );
     let o = evplan(&["enrich", &trip, "--osm", &idx]);
     let (_, err) = text(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
@@ -184,20 +232,32 @@ fn an_unknown_category_lists_the_known_ones() {
 #[test]
 fn category_fields_are_checked_with_file_and_line() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let bad = errands()
-        .replace("near = \"home\"", "near = \"nowhere\"\nlat = 48.0\nlon = 11.0");
+    let bad = errands().replace(
+        "near = \"home\"",
+        "near = \"nowhere\"\nlat = 48.0\nlon = 11.0",
+    );
     let trip = copy_trip(dir.path(), &bad);
     let o = evplan(&["check", &trip]);
     let (_, err) = text(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("both a category and coordinates are given"), "{err}");
+    assert!(
+        err.contains("both a category and coordinates are given"),
+        "{err}"
+    );
     let bad = errands().replace("near = \"home\"", "near = \"nowhere\"\nradius_m = -1");
     let trip = copy_trip(dir.path(), &bad);
     let o = evplan(&["check", &trip]);
     let (_, err) = text(&o);
     assert!(err.contains("unknown place \"nowhere\""), "{err}");
-    assert!(err.contains("radius_m = -1 is not a positive number"), "{err}");
-    let line = bad.lines().position(|l| l.starts_with("radius_m")).expect("line") + 1;
+    assert!(
+        err.contains("radius_m = -1 is not a positive number"),
+        "{err}"
+    );
+    let line = bad
+        .lines()
+        .position(|l| l.starts_with("radius_m"))
+        .expect("line")
+        + 1;
     assert!(err.contains(&format!("trip.toml:{line}")), "{err}");
     let bad = errands().replace("category = \"supermarket\"\n", "lat = 48.0\nlon = 11.0\n");
     let trip = copy_trip(dir.path(), &bad);
@@ -210,7 +270,12 @@ fn category_fields_are_checked_with_file_and_line() {
 fn a_category_trip_reads_back_to_itself() {
     let loaded = evplan::io::load_allowing(&data("errands.toml"), &["E041"]).expect("loads");
     let text = evplan::io::to_toml(&loaded.trip);
-    assert!(text.contains("category = \"supermarket\"\nnear = \"home\"\nradius_m = 3000\nmax_candidates = 3\n"), "{text}");
+    assert!(
+        text.contains(
+            "category = \"supermarket\"\nnear = \"home\"\nradius_m = 3000\nmax_candidates = 3\n"
+        ),
+        "{text}"
+    );
     let again = evplan::io::parse_allowing(&text, "again", &["E041"]).expect("parse");
     assert_eq!(again.trip, loaded.trip);
 }
@@ -241,13 +306,21 @@ fn place_search_ranks_by_match_then_distance() {
         "Baumarkt Nord",
     ];
     assert_eq!(got, want);
-    assert_eq!(names(&["markt", "--near", "48.0,11.0", "--limit", "2"]), want[..2]);
+    assert_eq!(
+        names(&["markt", "--near", "48.0,11.0", "--limit", "2"]),
+        want[..2]
+    );
     assert_eq!(names(&["CAFÉ"]), ["Café Zentral"]);
     assert_eq!(names(&["hauptstraße testdorf"]), ["Café Zentral"]);
     assert_eq!(names(&["markt nord"]), ["Markt Nord", "Baumarkt Nord"]);
     let o = evplan(&["places", "search", "apotheke", "--osm", &idx]);
     let (stdout, _) = text(&o);
-    assert!(stdout.contains("[pharmacy]  Marktplatz 3, 85000 Testdorf  48.001000,11.001000  osm:node/300"), "{stdout}");
+    assert!(
+        stdout.contains(
+            "[pharmacy]  Marktplatz 3, 85000 Testdorf  48.001000,11.001000  osm:node/300"
+        ),
+        "{stdout}"
+    );
     let o = evplan(&["places", "search", "x", "--osm", &idx, "--near", "north"]);
     assert_eq!(o.status.code(), Some(2));
 }

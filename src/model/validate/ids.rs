@@ -61,6 +61,8 @@ pub(super) fn check(trip: &Trip, found: &mut Found) {
                     }
                 }
             }
+            // `near` is checked with the category (validate/category.rs).
+            Location::Category(_) => {}
         }
     }
 }

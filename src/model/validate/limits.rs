@@ -207,10 +207,12 @@ fn sizes(trip: &Trip, found: &mut Found) {
         count += match e.location() {
             Location::Candidates(cs) => cs.len(),
             Location::Site(_) => 1,
+            Location::Category(q) => q.max_candidates as usize,
         };
         if over.is_none() && count > MAX_LOCATIONS {
             over = Some(match e.location() {
                 Location::Candidates(_) => format!("event[{i}].candidates"),
+                Location::Category(_) => format!("event[{i}].max_candidates"),
                 Location::Site(_) => format!("event[{i}].kind"),
             });
         }

@@ -103,7 +103,7 @@ pub(crate) fn locations(trip: &Trip) -> Vec<String> {
     for e in &trip.events {
         match e.location() {
             Location::Site(Site::Coord(_)) => out.push(e.id.clone()),
-            Location::Site(Site::Place(_)) => {}
+            Location::Site(Site::Place(_)) | Location::Category(_) => {}
             Location::Candidates(cs) => {
                 for (k, c) in cs.iter().enumerate() {
                     if let Site::Coord(_) = c.site {

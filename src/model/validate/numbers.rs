@@ -24,7 +24,7 @@ pub(super) fn check(trip: &Trip, found: &mut Found) {
     for (i, e) in trip.events.iter().enumerate() {
         match e.location() {
             Location::Site(Site::Coord(c)) => coord(*c, &format!("event[{i}]"), found),
-            Location::Site(Site::Place(_)) => {}
+            Location::Site(Site::Place(_)) | Location::Category(_) => {}
             Location::Candidates(cs) => {
                 for (k, c) in cs.iter().enumerate() {
                     if let Site::Coord(p) = c.site {

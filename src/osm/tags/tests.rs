@@ -73,8 +73,10 @@ fn sockets_of_different_power_make_one_class_each() {
         ("capacity", "4"),
     ])
     .unwrap_or_default();
-    let got: Vec<(f64, Vec<String>, u32)> =
-        c.into_iter().map(|c| (c.power_kw, c.plugs, c.points)).collect();
+    let got: Vec<(f64, Vec<String>, u32)> = c
+        .into_iter()
+        .map(|c| (c.power_kw, c.plugs, c.points))
+        .collect();
     assert_eq!(
         got,
         vec![
@@ -106,7 +108,11 @@ fn sites_without_plugs_power_or_cars_are_skipped() {
         classes_of(&[("socket:type2", "no"), ("maxpower", "22")]),
         Err(Skip::NoSockets)
     );
-    let bike = [("motorcar", "no"), ("socket:schuko", "1"), ("maxpower", "1")];
+    let bike = [
+        ("motorcar", "no"),
+        ("socket:schuko", "1"),
+        ("maxpower", "1"),
+    ];
     assert_eq!(classes_of(&bike), Err(Skip::NotForCars));
 }
 

@@ -28,12 +28,15 @@ impl App {
     /// The index file the planner uses.
     pub fn osm_index_path(&self) -> Result<PathBuf, String> {
         let Some(dirs) = &self.dirs else {
-            return Err("no config or data folder: build the index with -o and set EVPLAN_CONFIG_DIR".into());
+            return Err(
+                "no config or data folder: build the index with -o and set EVPLAN_CONFIG_DIR"
+                    .into(),
+            );
         };
         let settings = dirs.config.join(SETTINGS_FILE);
         if let Ok(text) = std::fs::read_to_string(&settings) {
-            let parsed: Settings = toml::from_str(&text)
-                .map_err(|e| format!("{}: {e}", settings.display()))?;
+            let parsed: Settings =
+                toml::from_str(&text).map_err(|e| format!("{}: {e}", settings.display()))?;
             if let Some(p) = parsed.osm_index {
                 return Ok(p);
             }
@@ -98,7 +101,8 @@ impl App {
                     Some(false)
                 }
                 Err(_) => {
-                    form.notes.push("fix the fields above before enriching".into());
+                    form.notes
+                        .push("fix the fields above before enriching".into());
                     Some(true)
                 }
             },
@@ -110,17 +114,21 @@ impl App {
     fn search_place(&mut self, form: &mut Form) {
         let field = form.focus;
         let text = match form.fields.get(field) {
-            Some(f) if matches!(form.kind, FormKind::Event { .. }) && f.key.starts_with("where.") => {
+            Some(f)
+                if matches!(form.kind, FormKind::Event { .. }) && f.key.starts_with("where.") =>
+            {
                 f.input.value().to_string()
             }
             _ => {
-                form.notes.push("Ctrl-F searches from a where-line of an event".into());
+                form.notes
+                    .push("Ctrl-F searches from a where-line of an event".into());
                 return;
             }
         };
         let query = text.split('@').next().unwrap_or("").trim().to_string();
         if query.is_empty() {
-            form.notes.push("type a name to search for, then Ctrl-F".into());
+            form.notes
+                .push("type a name to search for, then Ctrl-F".into());
             return;
         }
         let index = match self.open_osm_index() {
@@ -128,9 +136,9 @@ impl App {
             Err(e) => return form.notes.push(e),
         };
         match search::search(&index, &query, self.search_center(), SEARCH_LIMIT) {
-            Ok(hits) if hits.is_empty() => {
-                form.notes.push(format!("no named place in the index matches \"{query}\""))
-            }
+            Ok(hits) if hits.is_empty() => form
+                .notes
+                .push(format!("no named place in the index matches \"{query}\"")),
             Ok(hits) => {
                 form.places = Some(PlaceList {
                     field,

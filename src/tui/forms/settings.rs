@@ -332,7 +332,11 @@ pub fn build_stations(form: &Form, trip: &Trip) -> Result<Trip, Vec<(usize, Stri
         .filter_map(|(i, text)| parse::station(text).map_err(|e| errors.push((i, e))).ok())
         .map(|mut s| {
             // The line has no room for the source: keep the one of the station of this id.
-            s.source = trip.stations.iter().find(|o| o.id == s.id).and_then(|o| o.source.clone());
+            s.source = trip
+                .stations
+                .iter()
+                .find(|o| o.id == s.id)
+                .and_then(|o| o.source.clone());
             s
         })
         .collect();

@@ -338,6 +338,7 @@ fn place_text(e: &Event) -> String {
         Location::Site(Site::Place(p)) => format!("@ {p}"),
         Location::Site(Site::Coord(c)) => format!("@ {:.3},{:.3}", c.lat, c.lon),
         Location::Candidates(cs) => format!("@ {} candidates", cs.len()),
+        Location::Category(q) => format!("@ {} near {} (F: enrich)", q.category, q.near),
     }
 }
 

@@ -17,7 +17,11 @@ fn app(dir: &Path) -> App {
     let extract = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/osm/tags.osm.pbf");
     let out = dir.join(crate::osm::index::FILE_NAME);
     crate::osm::build_index(&extract, &Categories::builtin(), &out).expect("index");
-    let mut a = App::new(options(), Keymap::default(), Some(Dirs::single(dir.to_path_buf())));
+    let mut a = App::new(
+        options(),
+        Keymap::default(),
+        Some(Dirs::single(dir.to_path_buf())),
+    );
     let trip = crate::io::parse_allowing(ERRANDS, "errands.toml", &["E041"]).expect("trip");
     a.trip = trip.trip;
     a.revalidate();
@@ -56,7 +60,11 @@ fn the_enrich_key_resolves_the_trip_and_undo_brings_it_back() {
 #[test]
 fn without_an_index_enrich_says_where_it_looked() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let mut a = App::new(options(), Keymap::default(), Some(Dirs::single(dir.path().to_path_buf())));
+    let mut a = App::new(
+        options(),
+        Keymap::default(),
+        Some(Dirs::single(dir.path().to_path_buf())),
+    );
     a.update(Action::Enrich);
     let lines = close_message(&mut a);
     assert!(lines[0].contains("osm-index.sqlite"), "{lines:?}");
@@ -72,7 +80,11 @@ fn the_where_line_searches_the_index_and_keeps_the_source() {
     let Some(Overlay::Form(form)) = &a.overlay else {
         panic!("no form");
     };
-    let where_at = form.fields.iter().position(|f| f.key == "where.0").expect("where");
+    let where_at = form
+        .fields
+        .iter()
+        .position(|f| f.key == "where.0")
+        .expect("where");
     for _ in 0..where_at {
         a.update(Action::NextField);
     }
@@ -110,7 +122,10 @@ fn a_category_where_line_round_trips_through_the_form() {
     let Some(Overlay::Form(form)) = &a.overlay else {
         panic!("no form");
     };
-    assert_eq!(form.value("where.0"), "category supermarket near home max 3");
+    assert_eq!(
+        form.value("where.0"),
+        "category supermarket near home max 3"
+    );
     // Enter twice: the E041 error is shown, the second Enter keeps the edit.
     a.update(Action::Submit);
     a.update(Action::Submit);
