@@ -269,34 +269,23 @@ fn a_missing_or_foreign_index_is_a_clear_error() {
 #[test]
 fn the_shared_real_extracts_index() {
     let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/osm");
-    for (file, at) in [
-        (
-            "monaco-2016-03-05.osm.pbf",
-            Coord {
-                lat: 43.7384,
-                lon: 7.4246,
-            },
-        ),
-        (
-            "harrisburg.osm.pbf",
-            Coord {
-                lat: 40.2600,
-                lon: -76.8000,
-            },
-        ),
-    ] {
+    for file in ["monaco-2016-03-05.osm.pbf", "harrisburg.osm.pbf"] {
         let path = shared.join(file);
-        if !path.is_file() {
-            eprintln!("skipped: {} is not here", path.display());
-            continue;
-        }
+        assert!(
+            path.is_file(),
+            "{}: the shared extracts are missing",
+            path.display()
+        );
         let dir = tempfile::tempdir().expect("tempdir");
         let (x, index) = build(&path, dir.path());
         assert!(x.framing.blobs > 1, "{file}");
         // Old snapshots: named shops and amenities, but no charging stations.
         assert!(x.places.len() > 50, "{file}: {} places", x.places.len());
         assert!(x.stations.is_empty(), "{file}");
-        let near = index.places_near("restaurant", at, 3000.0).expect("query");
-        assert!(!near.is_empty(), "{file}: no restaurant near {at:?}");
+        // Every place is found again at its own position (a sample of them).
+        for p in x.places.iter().step_by(x.places.len() / 20 + 1) {
+            let near = index.places_near(&p.category, p.coord, 1.0).expect("query");
+            assert!(near.iter().any(|(q, _)| q.osm == p.osm), "{file}: {p:?}");
+        }
     }
 }

@@ -151,7 +151,17 @@ fn enrich_finds_candidates_and_stations_and_the_result_plans() {
     let o = evplan(&["solve", out_s, "--solver", "bfd", "--quiet", "--json"]);
     let (stdout, stderr) = text(&o);
     assert!(o.status.success(), "{stderr}");
-    assert!(stdout.contains("\"event\": \"groceries\""), "{stdout}");
+    let plan: serde_json::Value = serde_json::from_str(&stdout).expect("plan JSON");
+    let stops = plan["stops"].as_array().expect("stops");
+    let groceries = stops
+        .iter()
+        .find(|s| s["event"] == "groceries")
+        .expect("groceries");
+    assert!(
+        groceries["location"]
+            .as_str()
+            .is_some_and(|l| l.starts_with("groceries#"))
+    );
 
     // Enriching again adds nothing and changes nothing.
     let twice = dir.path().join("twice.toml");
