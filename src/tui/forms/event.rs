@@ -13,8 +13,7 @@ use crate::model::{Candidate, Event, EventKind, Location, Site, Trip};
 /// The kinds, as the choice field shows them.
 pub const KINDS: &[&str] = &["fixed", "flexible", "separator"];
 
-const WHERE_HINT: &str = "a place id, `lat, lon`, `Name @ place-or-lat,lon` per candidate, \
-     or `category supermarket near home`; Ctrl-F searches the OSM index";
+const WHERE_HINT: &str = "`home`, `lat, lon`, `Name @ site` per candidate, `category cafe near home`; Ctrl-F: OSM search";
 const TIME_HINT: &str = "2026-12-14 09:00, or 09:00 on the first day";
 const OPT_TIME_HINT: &str = "2026-12-14 09:00, 09:00 on the first day, or empty for none";
 const DUR_HINT: &str = "45m, 1h 30m, 2h (a bare number is minutes)";
