@@ -46,6 +46,8 @@
 //! | E042 | a routing engine together with a detour or an explicit matrix; see `io` |
 //! | E043 | an engine URL that cannot be used (not `http://HOST[:PORT][/path]`) |
 //! | E044 | an engine profile that is not a profile name |
+//! | E045 | a category event not resolved into candidates yet (run `evplan enrich`) |
+//! | E046 | a category the OSM index does not know (reported by `evplan enrich`) |
 //! | W001 | weights do not sum to 1 (they are scaled to sum 1) |
 //! | W002 | detour below 1 (roads shorter than the great circle) |
 //! | W003 | the range at the start is below the reserve |
@@ -55,6 +57,7 @@ use chrono::{NaiveDateTime, Timelike};
 use super::Trip;
 
 mod engine;
+mod category;
 mod ids;
 mod limits;
 mod matrix;
@@ -115,6 +118,7 @@ pub fn validate(trip: &Trip) -> Vec<Issue> {
     times::check(trip, &mut found);
     matrix::check(trip, &mut found);
     engine::check(trip, &mut found);
+    category::check(trip, &mut found);
     found.issues
 }
 
