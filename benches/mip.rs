@@ -28,7 +28,7 @@ use clap::{Parser, ValueEnum};
 use evplan::bench::generate::{GenParams, generate};
 use evplan::eval::{PlanMeta, evaluate, to_plan};
 use evplan::solve::mip::{MipOptions, MipStatus, solve_exact};
-use evplan::solve::{Context, NoProgress, StopRule, bfd, prepare};
+use evplan::solve::{Context, NoProgress, Solver, StopRule, bfd, prepare};
 
 /// The MIP benchmark (docs/benchmarks.md, "MIP").
 #[derive(Parser)]

@@ -174,6 +174,7 @@ fn speed(o: &Opts) {
                     max_iterations: Some(100_000),
                     time_limit: Some(Duration::from_secs_f64(o.time)),
                     max_stale: None,
+                    early: None,
                 };
                 let (sol, s) = run(name, &inst, stop, seed);
                 check(&trip, &inst, &sol, &format!("{name} N={n} seed={seed}"));

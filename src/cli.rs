@@ -139,7 +139,8 @@ pub enum Command {
 pub struct SolveArgs {
     /// The trip file (TOML).
     pub trip: PathBuf,
-    /// Which solver: auto (the hybrid, 15 s unless limited), mip, tabu, alns, aco, bfd.
+    /// Which solver: auto (the hybrid, 15 s unless limited), mip, tabu, alns, aco, bfd;
+    /// `name:key=value:...` sets parameters (docs/heuristics.md).
     #[arg(long, default_value = "auto")]
     pub solver: String,
     /// Print the plan as JSON (DESIGN §7).
@@ -154,9 +155,15 @@ pub struct SolveArgs {
     /// Stop after this many iterations (deterministic).
     #[arg(long)]
     pub iterations: Option<u64>,
-    /// Stop after this many seconds.
+    /// Stop after this many seconds (the hard cap; `auto` defaults to 15).
     #[arg(long)]
     pub time_limit: Option<f64>,
+    /// Run the whole budget instead of stopping when the search has converged.
+    #[arg(long)]
+    pub no_early_stop: bool,
+    /// Also print the solver's statistics (phases, operator weights, ...).
+    #[arg(short, long)]
+    pub verbose: bool,
     /// No progress on standard error.
     #[arg(short, long)]
     pub quiet: bool,

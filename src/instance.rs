@@ -188,7 +188,7 @@ fn secs(epoch: NaiveDateTime, t: NaiveDateTime) -> Secs {
 
 /// Compiles a validated trip. The normalisers are provisional (the lower
 /// bounds, at least 1) until `solve::prepare` sets them from the BFD plan.
-pub fn compile(trip: &Trip) -> Result<Instance, CompileError> {
+pub(crate) fn compile(trip: &Trip) -> Result<Instance, CompileError> {
     if trip.events.is_empty() {
         return Err(CompileError::NoEvents);
     }

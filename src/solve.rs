@@ -3,6 +3,9 @@
 //! sink, cancel flag) and returns a [`Solution`].
 //!
 //! Solvers never print; they report through [`Progress`] (STYLE habit 12).
+//! The solvers are listed once, in [`registry`]; [`pipeline::plan`] is the
+//! one way from a trip to a checked plan JSON that the CLI, the planner and
+//! the bench share.
 
 pub mod aco;
 pub mod alns;
@@ -12,9 +15,16 @@ pub mod diagnose;
 pub mod hybrid;
 pub mod mip;
 pub mod moves;
+pub mod pipeline;
+pub mod registry;
 pub mod tabu;
 
-pub use context::{Context, NoProgress, Progress, ProgressEvent, StopRule};
+pub use context::{
+    Context, HEARTBEAT_S, NoProgress, Patience, Progress, ProgressEvent, StopRule, Tracker,
+    better, shown,
+};
+pub use pipeline::{PlanError, Planned, Request, plan};
+pub use registry::by_name;
 
 use crate::eval::{Cost, Stop};
 use crate::instance::{self, CompileError, Instance, Normalisers};
@@ -43,23 +53,15 @@ pub struct Solution {
 pub trait Solver {
     /// Short name (`"bfd"`, `"tabu"`, ...).
     fn name(&self) -> String;
-    /// Solves the instance within the context's stop rule.
+    /// Solves the instance within the context's stop rule (the crate's
+    /// solvers start from the BFD plan).
     fn solve(&self, inst: &Instance, ctx: &mut Context) -> Solution;
-}
-
-/// The solver names `evplan solve --solver` accepts.
-pub const SOLVER_NAMES: &[&str] = &["bfd", "mip", "tabu", "alns", "aco", "auto"];
-
-/// The solver with this name, with its default parameters.
-pub fn by_name(name: &str) -> Option<Box<dyn Solver + Send + Sync>> {
-    match name {
-        "bfd" => Some(Box::new(bfd::Bfd)),
-        "mip" => Some(Box::new(mip::Mip::default())),
-        "tabu" => Some(Box::new(tabu::Tabu::default())),
-        "alns" => Some(Box::new(alns::Alns::default())),
-        "aco" => Some(Box::new(aco::Aco::default())),
-        "auto" => Some(Box::new(hybrid::Hybrid::default())),
-        _ => None,
+    /// Searches from `start`, a complete route of this instance, within the
+    /// context's stop rule (a warm start: the hybrid's phases, a re-plan).
+    /// Every solver of the crate does; the default ignores `start`.
+    fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+        let _ = start;
+        self.solve(inst, ctx)
     }
 }
 

@@ -288,6 +288,9 @@ fn event_loop(
         while let Some(u) = app.worker().and_then(worker::Worker::try_recv) {
             app.update(Action::Worker(Box::new(u)));
         }
+        if app.busy() {
+            app.update(Action::Tick);
+        }
     }
     Ok(())
 }

@@ -410,7 +410,7 @@ fn generated_trips_survive_a_toml_round_trip() {
 fn the_reference_schedule_is_feasible_for_the_evaluator() {
     use evplan::eval::{Stop, evaluate};
     for (_, g) in ensemble() {
-        let inst = match evplan::instance::compile(&g.trip) {
+        let inst = match evplan::solve::prepare(&g.trip) {
             Ok(i) => i,
             Err(e) => panic!("{}: {e}", g.trip.name),
         };

@@ -183,8 +183,8 @@ fn run(trip: &Trip, name: &str, budget: u64, seed: u64) -> Result<Outcome, TestC
 
 /// Every solver on one trip.
 fn every_solver(trip: &Trip, seed: u64) -> Result<(), TestCaseError> {
-    for name in solve::SOLVER_NAMES {
-        if *name == "mip" && trip.events.len() > MIP_MAX_EVENTS {
+    for name in solve::registry::names() {
+        if name == "mip" && trip.events.len() > MIP_MAX_EVENTS {
             continue;
         }
         run(trip, name, BUDGET, seed)?;
@@ -198,7 +198,7 @@ fn none_beats_the_mip(trip: &Trip, seed: u64) -> Result<(), TestCaseError> {
     let Some(best) = mip.objective.filter(|_| mip.optimal) else {
         return Ok(());
     };
-    for name in solve::SOLVER_NAMES.iter().filter(|n| **n != "mip") {
+    for name in solve::registry::names().iter().filter(|n| **n != "mip") {
         if let Some(f) = run(trip, name, 200, seed)?.objective {
             prop_assert!(
                 f >= best - 1e-6 * best.abs().max(1.0),

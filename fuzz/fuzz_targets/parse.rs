@@ -1,5 +1,5 @@
-//! Fuzz target: any bytes as a trip file → parse + validate → compile →
-//! (small trips) prepare, which runs BFD and the evaluator. Nothing may
+//! Fuzz target: any bytes as a trip file → parse + validate → (small trips)
+//! prepare, which compiles and runs BFD and the evaluator. Nothing may
 //! panic; every error must name a file and, except for I/O, a line.
 #![no_main]
 
@@ -16,9 +16,7 @@ fuzz_target!(|data: &[u8]| {
             // The written form must load again (the save path).
             let again = evplan::io::to_toml(&trip);
             let _ = evplan::io::parse(&again, "fuzz-again.toml");
-            if let Ok(inst) = evplan::instance::compile(&trip)
-                && inst.n() <= 24
-            {
+            if trip.events.len() <= 24 {
                 let _ = evplan::solve::prepare(&trip);
             }
         }

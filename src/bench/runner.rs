@@ -24,13 +24,13 @@
 //!   summed per size × solver (there should be none).
 
 mod csv;
-mod params;
 mod presets;
 mod spec;
 mod stats;
 pub mod tsptw_run;
 
-use std::time::Instant;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 use rayon::prelude::*;
 
@@ -40,11 +40,10 @@ pub use spec::{RUN_PARAMS, SolverSpec, SpecError};
 pub use stats::{Stats, quality, summarise};
 
 use crate::bench::generate::{GenParams, generate};
-use crate::eval::{PlanMeta, to_plan};
 use crate::instance::Instance;
 use crate::io::plan::PlanJson;
 use crate::model::Trip;
-use crate::solve::{self, Context, NoProgress, StopRule};
+use crate::solve::{self, NoProgress, Request, StopRule, pipeline};
 
 /// What to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -148,19 +147,15 @@ pub fn run_one(
     seed: u64,
 ) -> Result<(RunRecord, PlanJson), SpecError> {
     let solver = spec.build()?;
-    let mut ctx = Context::new(stop, seed, &NoProgress);
-    let started = Instant::now();
-    let sol = solver.solve(inst, &mut ctx);
-    let wall_s = started.elapsed().as_secs_f64();
-    let meta = PlanMeta {
-        solver: sol.solver.clone(),
-        optimal: sol.optimal,
-        bound: sol.bound,
-        seed,
-        iterations: sol.iterations,
-        wall_s,
-    };
-    let plan = to_plan(inst, &sol.route, &meta);
+    let request = Request::new(spec.name.clone(), stop, seed);
+    let planned = pipeline::plan_instance(
+        Arc::new(inst.clone()),
+        solver.as_ref(),
+        &request,
+        &NoProgress,
+        Arc::new(AtomicBool::new(false)),
+    );
+    let plan = planned.plan;
     let verify_violations = if plan.status == "infeasible" {
         0
     } else {
@@ -173,9 +168,9 @@ pub fn run_one(
         solver: spec.label.clone(),
         status: plan.status.clone(),
         objective: plan.objective,
-        bound: sol.bound,
-        iterations: sol.iterations,
-        wall_s: Some(wall_s),
+        bound: planned.solution.bound,
+        iterations: planned.solution.iterations,
+        wall_s: Some(planned.wall_s),
         verify_violations,
         best: None,
         best_proven: false,

@@ -11,7 +11,7 @@ use super::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::bench::chart::{self, ChartSpec, Series};
 use crate::bench::runner::tsptw_run::{self, TsptwConfig, TsptwRecord};
 use crate::bench::runner::{self, BenchConfig, EXPERIMENTS, SolverSpec, Stats};
-use crate::solve::{self, StopRule};
+use crate::solve::{Patience, StopRule, registry};
 
 /// Options of `evplan bench`.
 #[derive(Debug, clap::Args)]
@@ -31,8 +31,8 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 0)]
     pub days: usize,
     /// Solvers, comma-separated, each `name` or `name:key=value:...` (e.g. `tabu:tenure=n/6`);
-    /// every solver also takes `time=S`, `iterations=N` (its own budget) and `max_n=N` (skip
-    /// bigger trips). Default: every solver.
+    /// every solver also takes `time=S`, `iterations=N` (its own budget), `early=on|off` (stop
+    /// when converged) and `max_n=N` (skip bigger trips). Default: every solver.
     #[arg(long, value_delimiter = ',')]
     pub solvers: Vec<String>,
     /// A named experiment: its solver list, followed by any --solvers (e.g. a reference); see below.
@@ -44,6 +44,11 @@ pub struct BenchArgs {
     /// Stop every solver after this many seconds (default 15 when --iterations is not given).
     #[arg(long)]
     pub time_limit: Option<f64>,
+    /// Stop every solver when it has converged, as `evplan solve` does, instead of running its
+    /// whole budget (the paper's setup, the default here); a solver's own `early=on|off`
+    /// overrides this.
+    #[arg(long)]
+    pub early_stop: bool,
     /// Base seed of the trips and solvers.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -111,7 +116,7 @@ fn specs(args: &BenchArgs) -> Result<Vec<SolverSpec>, String> {
         None => Vec::new(),
     };
     let names: Vec<String> = if args.solvers.is_empty() && out.is_empty() {
-        solve::SOLVER_NAMES.iter().map(|s| s.to_string()).collect()
+        registry::names().iter().map(|s| s.to_string()).collect()
     } else {
         args.solvers.clone()
     };
@@ -139,6 +144,7 @@ fn stop_rule(args: &BenchArgs) -> Result<StopRule, String> {
         max_iterations: args.iterations,
         time_limit: time,
         max_stale: None,
+        early: args.early_stop.then(Patience::default),
     })
 }
 

@@ -2,15 +2,16 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
 
 use super::progress::StderrProgress;
 use super::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, SolveArgs, text};
 use crate::bench::generate::{City, GenParams, generate as generate_trip};
-use crate::eval::{PlanMeta, to_plan};
 use crate::io;
 use crate::model::Trip;
-use crate::solve::{self, Context, NoProgress, Progress, StopRule};
+use crate::solve::{self, NoProgress, Patience, Progress, Request, StopRule, registry};
 
 /// Loads a trip, printing its warnings; on error prints every problem.
 pub(super) fn load(path: &Path) -> Result<Trip, i32> {
@@ -62,65 +63,54 @@ pub fn check(path: &Path) -> i32 {
     }
 }
 
+/// The stop rule of `evplan solve` and the other front ends: the limits
+/// given, and the early stop unless `no_early_stop`.
+pub fn stop_rule(iterations: Option<u64>, time_limit: Option<f64>, no_early_stop: bool) -> StopRule {
+    StopRule {
+        max_iterations: iterations,
+        time_limit: time_limit.map(Duration::from_secs_f64),
+        max_stale: None,
+        early: (!no_early_stop).then(Patience::default),
+    }
+}
+
 /// `evplan solve TRIP ...`.
 pub fn solve(args: &SolveArgs) -> i32 {
     let trip = match load(&args.trip) {
         Ok(t) => t,
         Err(code) => return code,
     };
-    let Some(solver) = solve::by_name(&args.solver) else {
-        eprintln!(
-            "error: unknown solver {:?}; choose one of {}",
-            args.solver,
-            solve::SOLVER_NAMES.join(", ")
-        );
+    if let Err(e) = registry::build(&args.solver) {
+        eprintln!("error: --solver {}: {e}", args.solver);
         return EXIT_BAD_INPUT;
-    };
+    }
     if let Some(t) = args.time_limit
         && !(t.is_finite() && t > 0.0)
     {
         eprintln!("error: --time-limit must be a positive number of seconds, not {t}");
         return EXIT_BAD_INPUT;
     }
-    let inst = match solve::prepare(&trip) {
-        Ok(i) => i,
+    let request = Request::new(
+        args.solver.clone(),
+        stop_rule(args.iterations, args.time_limit, args.no_early_stop),
+        args.seed,
+    );
+    let live = !args.quiet && std::io::stderr().is_terminal();
+    let stderr_progress = StderrProgress::new();
+    let progress: &dyn Progress = if live { &stderr_progress } else { &NoProgress };
+    let planned = solve::plan(&trip, &request, progress, Arc::new(AtomicBool::new(false)));
+    if live {
+        stderr_progress.clear();
+    }
+    let planned = match planned {
+        Ok(p) => p,
         Err(e) => {
             eprintln!("error: {}: {e}", args.trip.display());
             return EXIT_BAD_INPUT;
         }
     };
-    let stop = StopRule {
-        max_iterations: args.iterations,
-        time_limit: args.time_limit.map(Duration::from_secs_f64),
-        max_stale: None,
-    };
-    let live = !args.quiet && std::io::stderr().is_terminal();
-    let stderr_progress = StderrProgress::new();
-    let progress: &dyn Progress = if live { &stderr_progress } else { &NoProgress };
-    let mut ctx = Context::new(stop, args.seed, progress);
-    let started = Instant::now();
-    let sol = solver.solve(&inst, &mut ctx);
-    let wall_s = started.elapsed().as_secs_f64();
-    if live {
-        stderr_progress.clear();
-    }
-    let meta = PlanMeta {
-        solver: sol.solver.clone(),
-        optimal: sol.optimal,
-        bound: sol.bound,
-        seed: args.seed,
-        iterations: sol.iterations,
-        wall_s,
-    };
-    let mut plan = to_plan(&inst, &sol.route, &meta);
-    if plan.status == "infeasible" {
-        for reason in solve::diagnose::diagnose(&inst) {
-            if !plan.diagnostics.contains(&reason) {
-                plan.diagnostics.insert(0, reason);
-            }
-        }
-    }
-    let json = match serde_json::to_string_pretty(&plan) {
+    let plan = &planned.plan;
+    let json = match serde_json::to_string_pretty(plan) {
         Ok(j) => j,
         Err(e) => {
             eprintln!("error: cannot write the plan JSON: {e}");
@@ -136,9 +126,14 @@ pub fn solve(args: &SolveArgs) -> i32 {
     if args.json {
         println!("{json}");
     } else {
-        print!("{}", text::plan(&inst, &sol.route, &plan));
-        for (k, v) in &sol.stats {
-            println!("  {k}: {v}");
+        print!(
+            "{}",
+            text::plan(&planned.instance, &planned.solution.route, plan)
+        );
+        if args.verbose {
+            for (k, v) in &planned.solution.stats {
+                println!("  {k}: {v}");
+            }
         }
     }
     if plan.status == "infeasible" {

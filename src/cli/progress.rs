@@ -61,6 +61,7 @@ impl Progress for StderrProgress {
                 objective,
                 feasible,
                 elapsed_s,
+                ..
             } => {
                 s.iteration = iteration;
                 s.elapsed_s = elapsed_s;

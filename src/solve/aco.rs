@@ -21,7 +21,8 @@
 
 mod build;
 
-use super::moves::{Search, Tracker, better, block, insert, settle, swap};
+use super::moves::{Search, block, insert, settle, swap};
+use super::{Tracker, better};
 use super::{Context, ProgressEvent, Solution, Solver, bfd};
 use crate::eval::{Stop, plan_charging};
 use crate::instance::Instance;
@@ -69,7 +70,11 @@ impl Solver for Aco {
     }
 
     fn solve(&self, inst: &Instance, ctx: &mut Context) -> Solution {
-        self.improve(inst, ctx, bfd::bfd_route(inst))
+        self.search(inst, ctx, bfd::bfd_route(inst))
+    }
+
+    fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+        self.search(inst, ctx, start)
     }
 }
 
@@ -81,7 +86,7 @@ fn goodness(penalised: f64) -> f64 {
 impl Aco {
     /// Runs the colony; `start` (e.g. the BFD plan) is the first best plan
     /// and sets τ₀.
-    pub fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+    fn search(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
         ctx.progress.report(ProgressEvent::Started {
             solver: self.name(),
         });

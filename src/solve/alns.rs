@@ -33,7 +33,8 @@ use rand::Rng;
 use self::accept::Annealing;
 use self::exact_repair::ExactLimits;
 use self::select::{Outcome, Roulette};
-use super::moves::{Search, Tracker, better, replan, settle};
+use super::moves::{Search, replan, settle};
+use super::{Tracker, better};
 use super::{Context, ProgressEvent, Solution, Solver, bfd};
 use crate::eval::Stop;
 use crate::instance::{Instance, Kind};
@@ -159,7 +160,11 @@ impl Solver for Alns {
     }
 
     fn solve(&self, inst: &Instance, ctx: &mut Context) -> Solution {
-        self.improve(inst, ctx, bfd::bfd_route(inst))
+        self.search(inst, ctx, bfd::bfd_route(inst))
+    }
+
+    fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+        self.search(inst, ctx, start)
     }
 }
 
@@ -171,7 +176,7 @@ struct Tally {
 
 impl Alns {
     /// Runs ALNS from `start` until the context's stop rule.
-    pub fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+    fn search(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
         ctx.progress.report(ProgressEvent::Started {
             solver: self.name(),
         });

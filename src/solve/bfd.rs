@@ -22,7 +22,7 @@
 
 pub mod fast;
 
-use super::{Context, ProgressEvent, Solution, Solver};
+use super::{Context, ProgressEvent, Solution, Solver, better};
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::{Instance, Kind};
 use fast::{Cache, plan_charging};
@@ -37,16 +37,34 @@ impl Solver for Bfd {
     }
 
     fn solve(&self, inst: &Instance, ctx: &mut Context) -> Solution {
+        self.report(inst, ctx, bfd_route(inst))
+    }
+
+    /// The BFD plan, or `start` when that is better.
+    fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+        let route = bfd_route(inst);
+        let kept = if better(&evaluate(inst, &start), &evaluate(inst, &route)) {
+            start
+        } else {
+            route
+        };
+        self.report(inst, ctx, kept)
+    }
+}
+
+impl Bfd {
+    /// Reports `route` as the one plan found and returns it.
+    fn report(&self, inst: &Instance, ctx: &mut Context, route: Vec<Stop>) -> Solution {
         ctx.progress.report(ProgressEvent::Started {
             solver: self.name(),
         });
-        let route = bfd_route(inst);
         let cost = evaluate(inst, &route);
         ctx.progress.report(ProgressEvent::NewBest {
             iteration: 1,
             objective: cost.objective,
             feasible: cost.feasible(),
             elapsed_s: ctx.elapsed_s(),
+            route: Some(route.clone()),
         });
         ctx.progress.report(ProgressEvent::Finished);
         Solution {

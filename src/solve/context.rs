@@ -1,12 +1,19 @@
 //! What every solver gets: a stop rule, a seeded rng, a progress sink and a
-//! cancel flag (STYLE habits 11–13).
+//! cancel flag (STYLE habits 11–13); and the incumbent it reports ([`track`]).
 
+mod track;
+
+pub use track::{HEARTBEAT_S, Tracker, better, shown};
+
+use std::cell::Cell;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+use crate::eval::Stop;
 
 /// When to stop. Rules compose: the first one reached stops the solver.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -17,6 +24,41 @@ pub struct StopRule {
     pub time_limit: Option<Duration>,
     /// Stop after this many iterations without a new best.
     pub max_stale: Option<u64>,
+    /// Stop early when the search has stalled (`None`: run the whole budget).
+    pub early: Option<Patience>,
+}
+
+/// The "stalled" rule of an early stop (docs/heuristics.md, "Stopping
+/// early"): stop when no new best was found for `max(min, factor × t)`,
+/// where t is how far into the run the best was found. With a time limit,
+/// t and the patience are wall seconds; without one, iterations (so a run
+/// stopped by iterations stays deterministic).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Patience {
+    /// The patience as a multiple of the time the best took to find.
+    pub factor: f64,
+    /// The least patience in seconds (time-limited runs).
+    pub min_s: f64,
+    /// The least patience in iterations (runs without a time limit).
+    pub min_iterations: u64,
+}
+
+impl Default for Patience {
+    /// Wait as long again as the best took to find, at least 0.3 s or 200 iterations.
+    fn default() -> Self {
+        Patience {
+            factor: 1.0,
+            min_s: 0.3,
+            min_iterations: 200,
+        }
+    }
+}
+
+impl Patience {
+    /// True when `waited` since the best, found at `found`, is patience enough.
+    pub fn exhausted(&self, found: f64, waited: f64, min: f64) -> bool {
+        waited >= min.max(self.factor * found)
+    }
 }
 
 impl StopRule {
@@ -71,6 +113,9 @@ pub enum ProgressEvent {
         feasible: bool,
         /// Seconds since the start.
         elapsed_s: f64,
+        /// The plan itself, where the solver has it as a route (the MIP's
+        /// callback has only the objective); the planner draws it at once.
+        route: Option<Vec<Stop>>,
     },
     /// A proven lower bound.
     Bound {
@@ -110,6 +155,8 @@ pub struct Context<'a> {
     /// Set from outside to stop the solver soon.
     pub cancel: Arc<AtomicBool>,
     started: Instant,
+    /// Seconds into the run of the last new best (for [`Patience`]).
+    best_at_s: Cell<f64>,
 }
 
 impl<'a> Context<'a> {
@@ -122,6 +169,7 @@ impl<'a> Context<'a> {
             progress,
             cancel: Arc::new(AtomicBool::new(false)),
             started: Instant::now(),
+            best_at_s: Cell::new(0.0),
         }
     }
 
@@ -148,6 +196,11 @@ impl<'a> Context<'a> {
         self.cancel.load(Ordering::Relaxed)
     }
 
+    /// Notes that a new best was found now (the [`Tracker`] calls this).
+    pub fn mark_best(&self) {
+        self.best_at_s.set(self.elapsed_s());
+    }
+
     /// True when the solver should stop after `iteration` iterations, the
     /// last `stale` of them without a new best.
     pub fn should_stop(&self, iteration: u64, stale: u64) -> bool {
@@ -158,6 +211,21 @@ impl<'a> Context<'a> {
                 .stop
                 .time_limit
                 .is_some_and(|l| self.started.elapsed() >= l)
+            || self.stalled(iteration, stale)
+    }
+
+    /// True when the early-stop patience has run out (see [`Patience`]).
+    pub fn stalled(&self, iteration: u64, stale: u64) -> bool {
+        let Some(p) = self.stop.early else {
+            return false;
+        };
+        if self.stop.time_limit.is_some() {
+            let found = self.best_at_s.get();
+            p.exhausted(found, self.elapsed_s() - found, p.min_s)
+        } else {
+            let found = iteration.saturating_sub(stale);
+            p.exhausted(found as f64, stale as f64, p.min_iterations as f64)
+        }
     }
 
     /// Progress in [0, 1]: the furthest along of the rules that apply.
@@ -199,5 +267,29 @@ mod tests {
         assert!((ctx.estimate(5, 3) - 1.0).abs() < 1e-12);
         ctx.cancel.store(true, Ordering::Relaxed);
         assert!(ctx.should_stop(0, 0));
+    }
+
+    #[test]
+    fn patience_by_iterations_grows_with_the_iteration_of_the_best() {
+        let p = NoProgress;
+        let stop = StopRule {
+            max_iterations: Some(100_000),
+            early: Some(Patience {
+                factor: 1.0,
+                min_s: 0.0,
+                min_iterations: 50,
+            }),
+            ..Default::default()
+        };
+        let ctx = Context::new(stop, 1, &p);
+        // Best at iteration 10: the least patience, 50, applies.
+        assert!(!ctx.should_stop(59, 49));
+        assert!(ctx.should_stop(60, 50));
+        // Best at iteration 1,000: wait 1,000 more.
+        assert!(!ctx.should_stop(1_999, 999));
+        assert!(ctx.should_stop(2_000, 1_000));
+        // Without the rule, nothing stalls.
+        let ctx = Context::new(StopRule::iterations(100_000), 1, &p);
+        assert!(!ctx.should_stop(2_000, 1_000));
     }
 }

@@ -23,12 +23,20 @@
 //! (so the same seed and iteration limit give the same plan). Phases report
 //! `Phase` events; their progress is forwarded with the hybrid's clock and
 //! iteration count, and only improvements are reported as a new best.
+//!
+//! With an early stop (the stop rule's `early`, the default of `evplan
+//! solve`), the anytime policy stops when it is done (docs/heuristics.md,
+//! "Stopping early"): each heuristic phase ends when it has stalled (the
+//! [`super::Patience`] rule); the phases run in rounds, and a round that
+//! improves nothing ends the heuristics; the MIP then stops at a proven
+//! optimum or when the gap to its bound is below [`EARLY_GAP`]; and the
+//! budget stays the hard cap.
 
 mod phase;
 
 use std::time::Duration;
 
-use super::{Context, ProgressEvent, Solution, Solver, StopRule, aco, alns, bfd, mip, tabu};
+use super::{Context, ProgressEvent, Solution, Solver, StopRule, better, bfd, registry};
 use crate::eval::{Stop, evaluate};
 use crate::instance::Instance;
 
@@ -39,6 +47,14 @@ pub const PAPER_MIP_BELOW: usize = 15;
 
 /// The default budget (the paper's 15 s).
 pub const DEFAULT_BUDGET: Duration = Duration::from_secs(15);
+
+/// With an early stop, the MIP stops when its gap to the proven bound is
+/// at most this (relative): 0.01 %, well within the 0.05 % the early stop
+/// may cost.
+pub const EARLY_GAP: f64 = 1e-4;
+
+/// With an early stop, at most this many rounds of the heuristic phases.
+pub const MAX_ROUNDS: usize = 8;
 
 /// How the hybrid chooses its methods.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -116,11 +132,33 @@ impl Budget {
                 .map(|i| ((i as f64 * share).round() as u64).max(1)),
             time_limit: self.time.map(|t| t.mul_f64(share.clamp(0.0, 1.0))),
             max_stale: stale,
+            early: None,
         }
     }
 }
 
-/// The methods the hybrid can run in a phase.
+impl Budget {
+    /// True when the run has used the whole budget.
+    fn spent(&self, run: &phase::Run) -> bool {
+        self.time
+            .is_some_and(|t| run.ctx.elapsed_s() >= t.as_secs_f64())
+            || self.iterations.is_some_and(|i| run.iterations >= i)
+    }
+
+    /// Caps a phase's stop rule at what is left of the budget.
+    fn cap(&self, run: &phase::Run, stop: &mut StopRule) {
+        if let Some(t) = self.time {
+            let left = t.saturating_sub(Duration::from_secs_f64(run.ctx.elapsed_s()));
+            stop.time_limit = Some(stop.time_limit.map_or(left, |l| l.min(left)));
+        }
+        if let Some(i) = self.iterations {
+            let left = i.saturating_sub(run.iterations).max(1);
+            stop.max_iterations = Some(stop.max_iterations.map_or(left, |m| m.min(left)));
+        }
+    }
+}
+
+/// The methods the hybrid can run in a phase, by their registry names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Method {
     Tabu,
@@ -146,18 +184,45 @@ impl Solver for Hybrid {
     }
 
     fn solve(&self, inst: &Instance, ctx: &mut Context) -> Solution {
+        self.run(inst, ctx, None)
+    }
+
+    /// Starts from the better of `start` and the BFD plan.
+    fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+        self.run(inst, ctx, Some(start))
+    }
+}
+
+impl Hybrid {
+    fn run(&self, inst: &Instance, ctx: &mut Context, start: Option<Vec<Stop>>) -> Solution {
         ctx.progress.report(ProgressEvent::Started {
             solver: self.name(),
         });
         let budget = Budget::of(&ctx.stop);
+        let early = ctx.stop.early;
         let route = bfd::bfd_route(inst);
         let cost = evaluate(inst, &route);
-        let mut run = phase::Run::new(inst, ctx, route, cost);
+        let (route, cost, from) = match start {
+            Some(s) if s != route => {
+                let c = evaluate(inst, &s);
+                if better(&c, &cost) {
+                    (s, c, "start")
+                } else {
+                    (route, cost, "bfd")
+                }
+            }
+            _ => (route, cost, "bfd"),
+        };
+        let mut run = phase::Run::new(inst, ctx, route, cost, from);
         run.phase("bfd");
         let plan = match self.params.policy {
             Policy::Paper => self.paper_plan(inst.n(), &budget),
             Policy::Anytime => self.anytime_plan(inst.n(), &budget),
         };
+        if early.is_some() && self.params.policy == Policy::Anytime {
+            self.run_early(&mut run, &plan);
+            return run.finish(self.name());
+        }
         for (k, (method, stop)) in plan.iter().enumerate() {
             if run.ctx.cancelled() || run.optimal {
                 break;
@@ -173,6 +238,53 @@ impl Solver for Hybrid {
             run_phase(&mut run, *method, stop, k as u64 + 1);
         }
         run.finish(self.name())
+    }
+
+    /// The anytime plan with an early stop: the heuristic phases in rounds,
+    /// each phase until it stalls, until a round improves nothing; then the
+    /// MIP (small trips) until its gap is below [`EARLY_GAP`]. Every phase
+    /// keeps its share of the budget as a cap, and the budget is the hard cap.
+    fn run_early(&self, run: &mut phase::Run, plan: &[(Method, StopRule)]) {
+        let early = run.ctx.stop.early;
+        let (heuristics, exact): (Vec<_>, Vec<_>) =
+            plan.iter().partition(|(m, _)| *m != Method::Mip);
+        let mut phase_no = 0u64;
+        let budget = Budget::of(&run.ctx.stop);
+        let done = |run: &phase::Run| {
+            run.ctx.cancelled() || run.optimal || run.gap_within(EARLY_GAP) || budget.spent(run)
+        };
+        for _ in 0..MAX_ROUNDS {
+            let mut improved = false;
+            for (method, stop) in &heuristics {
+                if done(run) {
+                    return;
+                }
+                phase_no += 1;
+                let mut stop = *stop;
+                stop.early = early;
+                budget.cap(run, &mut stop);
+                run.phase(method.name());
+                improved |= run_phase(run, *method, stop, phase_no);
+            }
+            if !improved {
+                break;
+            }
+        }
+        for (method, stop) in &exact {
+            if done(run) {
+                return;
+            }
+            phase_no += 1;
+            let mut stop = *stop;
+            stop.early = early;
+            // The MIP may use all the time the heuristics left.
+            if let Some(t) = budget.time {
+                stop.time_limit = Some(t);
+            }
+            budget.cap(run, &mut stop);
+            run.phase(method.name());
+            run_phase(run, *method, stop, phase_no);
+        }
     }
 }
 
@@ -226,8 +338,9 @@ impl Hybrid {
     }
 }
 
-/// Runs one method from the run's best plan and takes its result.
-fn run_phase(run: &mut phase::Run, method: Method, stop: StopRule, phase_no: u64) {
+/// Runs one method from the run's best plan and takes its result; true
+/// when it improved the best plan.
+fn run_phase(run: &mut phase::Run, method: Method, stop: StopRule, phase_no: u64) -> bool {
     let inst = run.inst;
     let start: Vec<Stop> = run.best.clone();
     let relay = Relay::new(
@@ -241,36 +354,9 @@ fn run_phase(run: &mut phase::Run, method: Method, stop: StopRule, phase_no: u64
         .seed
         .wrapping_add(phase_no.wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let mut ctx = Context::new(stop, seed, &relay).with_cancel(run.ctx.cancel.clone());
-    let sol = match method {
-        Method::Tabu => tabu::Tabu::default().improve(inst, &mut ctx, start),
-        Method::Alns => alns::Alns::default().improve(inst, &mut ctx, start),
-        Method::Aco => aco::Aco::default().improve(inst, &mut ctx, start),
-        Method::Mip => {
-            let out = mip::solve_exact(
-                inst,
-                Some(&start),
-                &mip::MipOptions::from_context(&ctx),
-                &ctx,
-            );
-            let optimal = out.status == mip::MipStatus::Optimal;
-            let (route, cost) = match (out.route.clone(), out.cost) {
-                (Some(r), Some(c)) => (r, c),
-                _ => (start.clone(), evaluate(inst, &start)),
-            };
-            let proven = matches!(
-                out.status,
-                mip::MipStatus::Optimal | mip::MipStatus::Feasible
-            );
-            Solution {
-                route,
-                cost,
-                optimal,
-                bound: out.bound.filter(|_| proven),
-                iterations: out.nodes,
-                solver: "mip".into(),
-                stats: out.stats(),
-            }
-        }
+    let Some(solver) = registry::by_name(method.name()) else {
+        return false;
     };
-    run.take(method.name(), sol);
+    let sol = solver.improve(inst, &mut ctx, start);
+    run.take(method.name(), sol)
 }

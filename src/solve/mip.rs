@@ -80,11 +80,18 @@ impl Default for MipOptions {
 impl MipOptions {
     /// Options from a solver context: its time left, its iteration limit as
     /// the node limit, its seed.
+    /// With an early stop, HiGHS stops at the gap [`super::hybrid::EARLY_GAP`].
     pub fn from_context(ctx: &Context) -> MipOptions {
+        let exact = MipOptions::default().rel_gap;
         MipOptions {
             time_limit: ctx.time_left(),
             node_limit: ctx.stop.max_iterations,
             seed: ctx.seed,
+            rel_gap: if ctx.stop.early.is_some() {
+                super::hybrid::EARLY_GAP.max(exact)
+            } else {
+                exact
+            },
             ..MipOptions::default()
         }
     }
@@ -295,13 +302,10 @@ pub fn check_plan(inst: &Instance, route: &[Stop]) -> Result<f64, Vec<String>> {
     }
 }
 
-/// The MIP solver: BFD (or a given plan) as the warm start, then HiGHS
-/// within the context's stop rule.
-#[derive(Debug, Clone, Default)]
-pub struct Mip {
-    /// A plan to start from instead of BFD.
-    pub warm: Option<Vec<Stop>>,
-}
+/// The MIP solver: BFD (or the plan given to [`Solver::improve`]) as the
+/// warm start, then HiGHS within the context's stop rule.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Mip;
 
 impl Solver for Mip {
     fn name(&self) -> String {
@@ -309,10 +313,13 @@ impl Solver for Mip {
     }
 
     fn solve(&self, inst: &Instance, ctx: &mut Context) -> Solution {
+        self.improve(inst, ctx, bfd::bfd_route(inst))
+    }
+
+    fn improve(&self, inst: &Instance, ctx: &mut Context, warm: Vec<Stop>) -> Solution {
         ctx.progress.report(ProgressEvent::Started {
             solver: self.name(),
         });
-        let warm = self.warm.clone().unwrap_or_else(|| bfd::bfd_route(inst));
         let warm_cost = evaluate(inst, &warm);
         if warm_cost.feasible() {
             let elapsed_s = ctx.elapsed_s();
@@ -322,6 +329,7 @@ impl Solver for Mip {
                 objective,
                 feasible: true,
                 elapsed_s,
+                route: Some(warm.clone()),
             });
         }
         ctx.progress
@@ -336,7 +344,12 @@ impl Solver for Mip {
         Solution {
             route,
             cost,
-            optimal: out.status == MipStatus::Optimal,
+            // Stopped at a looser gap (an early stop), the plan is not proven optimal.
+            optimal: out.status == MipStatus::Optimal
+                && (ctx.stop.early.is_none()
+                    || out
+                        .gap
+                        .is_none_or(|g| g <= MipOptions::default().rel_gap)),
             bound: out.bound.filter(|_| feasible_bound),
             iterations: out.nodes,
             solver: self.name(),

@@ -20,13 +20,13 @@ pub mod insert;
 pub mod insertion;
 mod settle;
 pub mod swap;
-pub mod track;
+mod topk;
 
 use crate::eval::{Cost, Stop, Summary, Visit, simulate};
 use crate::instance::{Instance, Kind, Secs};
 
 pub use settle::{keeps_order, replan, settle};
-pub use track::{TopK, Tracker, better, shown};
+pub use topk::TopK;
 
 /// One change to a route.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

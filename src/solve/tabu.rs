@@ -28,7 +28,8 @@
 //! - When every move is tabu and none aspires, the best estimated move is
 //!   taken.
 
-use super::moves::{Move, Search, TopK, Tracker, better, block, insert, replan, settle, swap};
+use super::moves::{Move, Search, TopK, block, insert, replan, settle, swap};
+use super::{Tracker, better};
 use super::{Context, ProgressEvent, Solution, Solver, bfd};
 use crate::eval::Stop;
 use crate::instance::Instance;
@@ -147,13 +148,17 @@ impl Solver for Tabu {
     }
 
     fn solve(&self, inst: &Instance, ctx: &mut Context) -> Solution {
-        self.improve(inst, ctx, bfd::bfd_route(inst))
+        self.search(inst, ctx, bfd::bfd_route(inst))
+    }
+
+    fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+        self.search(inst, ctx, start)
     }
 }
 
 impl Tabu {
     /// Runs the tabu search from `start` until the context's stop rule.
-    pub fn improve(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
+    fn search(&self, inst: &Instance, ctx: &mut Context, start: Vec<Stop>) -> Solution {
         ctx.progress.report(ProgressEvent::Started {
             solver: self.name(),
         });

@@ -93,6 +93,8 @@ pub enum Action {
     ExportIcs,
     /// Export the plan as a GeoJSON file.
     ExportGeojson,
+    /// Export the plan as the plan JSON (what `evplan solve --json` prints).
+    ExportPlan,
     /// Move the selection up.
     Up,
     /// Move the selection down.
@@ -145,6 +147,8 @@ pub enum Action {
     BudgetUp,
     /// A shorter solver budget.
     BudgetDown,
+    /// Stop when converged, or run the whole budget.
+    ToggleEarlyStop,
     /// Show the next results view.
     NextView,
     /// Show the timeline view.
@@ -210,6 +214,9 @@ pub enum Action {
     Resize(u16, u16),
     /// A message from the solver worker.
     Worker(Box<Update>),
+    /// Time passed (the event loop's tick): a live plan held back by the
+    /// redraw limit is shown now.
+    Tick,
 }
 
 /// Name, footer label and help text of every bindable action, in help order.
@@ -234,6 +241,7 @@ pub const BINDABLE: &[(&str, Action, &str, &str)] = &[
     ("import_ics", Action::ImportIcs, "import .ics", "import a calendar (.ics) into the trip"),
     ("export_ics", Action::ExportIcs, "export .ics", "export the plan as a calendar (.ics)"),
     ("export_geojson", Action::ExportGeojson, "export map", "export the plan as GeoJSON (stops, stations, legs)"),
+    ("export_plan", Action::ExportPlan, "export plan", "export the plan as JSON (what evplan verify checks)"),
     ("up", Action::Up, "up", "move up"),
     ("down", Action::Down, "down", "move down"),
     ("page_up", Action::PageUp, "page up", "move a page up"),
@@ -260,6 +268,7 @@ pub const BINDABLE: &[(&str, Action, &str, &str)] = &[
     ("prev_solver", Action::PrevSolver, "solver", "choose the previous solver"),
     ("budget_up", Action::BudgetUp, "budget+", "a longer budget"),
     ("budget_down", Action::BudgetDown, "budget-", "a shorter budget"),
+    ("toggle_early_stop", Action::ToggleEarlyStop, "early stop", "stop when the plan has converged, or run the whole budget"),
     ("next_view", Action::NextView, "view", "show the next results view"),
     ("show_timeline", Action::ShowTimeline, "timeline", "show the day timelines"),
     ("show_legs", Action::ShowLegs, "legs", "show the list of legs"),

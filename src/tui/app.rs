@@ -10,6 +10,7 @@
 mod edit;
 mod files;
 mod interop;
+mod live;
 mod mouse;
 mod nav;
 mod plan;
@@ -20,14 +21,15 @@ use std::path::PathBuf;
 use chrono::NaiveDate;
 
 pub use files::{Picker, PickerPurpose, new_trip};
-pub use plan::{BUDGETS_S, Readout, RunState, solver_label};
+pub use live::{LIVE_EVERY, Live};
+pub use plan::{BUDGETS_S, Readout, RunState};
 pub use recover::RecoveryOffer;
 
 use super::action::{Action, Pane, ResultsView};
 use super::dirs::Dirs;
 use super::forms::Form;
 use super::keymap::{Context, Keymap};
-use super::worker::{Solved, Worker};
+use super::worker::{Lookup, Solved, Worker};
 use crate::model::Trip;
 use crate::model::validate::{Issue, Severity, validate};
 
@@ -77,14 +79,18 @@ pub struct PrefsPane {
 /// The solver pane's state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverPane {
-    /// Index into `solve::SOLVER_NAMES`.
+    /// Index into `solve::registry::SOLVERS`.
     pub choice: usize,
     /// Index into [`BUDGETS_S`].
     pub budget: usize,
+    /// Stop when converged (else run the whole budget).
+    pub early_stop: bool,
     /// What the worker is doing for us.
     pub run: RunState,
     /// The live readout.
     pub readout: Readout,
+    /// The running job's instance and its newest best route, for live plans.
+    pub live: Live,
 }
 
 /// The results pane's state.
@@ -187,10 +193,15 @@ pub struct App {
 impl App {
     /// A planner on a new trip. A worker that cannot start is reported in the status line.
     pub fn new(opts: Options, keymap: Keymap, dirs: Option<Dirs>) -> App {
+        App::with_solvers(opts, keymap, dirs, crate::solve::registry::by_name)
+    }
+
+    /// A planner whose worker finds its solvers with `lookup` (tests inject some).
+    pub fn with_solvers(opts: Options, keymap: Keymap, dirs: Option<Dirs>, lookup: Lookup) -> App {
         let trip = new_trip(opts.today);
         let recent = dirs.as_ref().map(Dirs::load_recent).unwrap_or_default();
         let recovery = recover::Recovery::new(dirs.as_ref());
-        let (worker, status) = match Worker::spawn() {
+        let (worker, status) = match Worker::spawn_with(lookup) {
             Ok(w) => (Some(w), None),
             Err(e) => (
                 None,
@@ -212,8 +223,10 @@ impl App {
             solver: SolverPane {
                 choice: plan::default_solver(),
                 budget: plan::DEFAULT_BUDGET,
+                early_stop: true,
                 run: RunState::Idle,
                 readout: Readout::default(),
+                live: Live::default(),
             },
             results: ResultsPane {
                 view: ResultsView::Timeline,
@@ -277,7 +290,10 @@ impl App {
     /// Applies one action: the only place where state changes. After an
     /// action that may have changed the trip, the recovery file follows it.
     pub fn update(&mut self, action: Action) {
-        let may_edit = !matches!(action, Action::Worker(_) | Action::Resize(..));
+        let may_edit = !matches!(
+            action,
+            Action::Worker(_) | Action::Resize(..) | Action::Tick
+        );
         self.apply(action);
         if may_edit {
             self.sync_recovery();
@@ -287,6 +303,7 @@ impl App {
     fn apply(&mut self, action: Action) {
         match action {
             Action::Worker(u) => return self.on_worker(*u),
+            Action::Tick => return self.flush_live(false),
             Action::Resize(w, h) => {
                 self.size = (w, h);
                 return;
@@ -338,6 +355,7 @@ impl App {
             Action::ImportIcs => self.open_picker(PickerPurpose::ImportIcs),
             Action::ExportIcs => self.start_export(PickerPurpose::ExportIcs),
             Action::ExportGeojson => self.start_export(PickerPurpose::ExportGeojson),
+            Action::ExportPlan => self.start_export(PickerPurpose::ExportPlan),
             _ => return false,
         }
         true

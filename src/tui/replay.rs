@@ -26,7 +26,7 @@ use super::app::{App, Options};
 use super::dirs::{CONFIG_ENV, Dirs};
 use super::keymap::Chord;
 use super::{action_of, load_keymap, view};
-use crate::solve::SOLVER_NAMES;
+use crate::solve::registry;
 use script::Step;
 
 /// How long a `wait` step waits for the solver at most.
@@ -100,15 +100,16 @@ pub fn run_script(
     };
     let mut app = App::new(opts, keymap, Some(dirs));
     if let Some(name) = &set.solver {
-        let Some(i) = SOLVER_NAMES.iter().position(|s| s == name) else {
+        let Some(i) = registry::position(name) else {
             bail!(
                 "{}: unknown solver `{name}` (known: {})",
                 script.display(),
-                SOLVER_NAMES.join(", ")
+                registry::names().join(", ")
             );
         };
         app.solver.choice = i;
     }
+    app.solver.early_stop = set.early_stop;
     if let Some(t) = trip
         && !app.open(t)
     {
@@ -223,7 +224,8 @@ impl Replay {
                     modifiers: KeyModifiers::NONE,
                 }));
             }
-            Step::Wait => self.wait(line),
+            Step::Wait => self.wait(line, false),
+            Step::WaitPlan => self.wait(line, true),
             Step::Terminate => {
                 self.app.terminate();
             }
@@ -250,10 +252,11 @@ impl Replay {
         Ok(())
     }
 
-    /// Applies worker messages until our solve is done.
-    fn wait(&mut self, line: usize) {
+    /// Applies worker messages until our solve is done, or (`plan`) until
+    /// it shows its first plan.
+    fn wait(&mut self, line: usize, plan: bool) {
         let started = Instant::now();
-        while self.app.busy() {
+        while self.app.busy() && !(plan && self.app.solver.live.shown()) {
             let left = WAIT_LIMIT.saturating_sub(started.elapsed());
             let Some(update) = (if left.is_zero() {
                 None

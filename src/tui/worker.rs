@@ -5,6 +5,10 @@
 //! can drop messages of jobs it no longer wants. A panic in a solver is
 //! caught (`catch_unwind`) and comes back as [`Outcome::Failed`]; the thread
 //! lives on. The UI never waits on the worker: it drains [`Worker::try_recv`].
+//!
+//! A job plans through the library's pipeline ([`solve::pipeline`]): it
+//! sends [`Update::Compiled`] with the instance first, so the planner can
+//! turn each new best route of the progress into a plan on screen.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -13,12 +17,13 @@ use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread;
 use std::time::{Duration, Instant};
 
-use crate::eval::Report;
+use crate::eval::{Report, Stop};
 use crate::instance::Instance;
+use crate::io::plan::PlanJson;
 use crate::model::Trip;
-use crate::solve::{self, Context, Progress, ProgressEvent, Solution, Solver, StopRule};
+use crate::solve::{self, Progress, ProgressEvent, Solution, Solver, StopRule, pipeline, registry};
 
-/// Finds a solver by name (`solve::by_name` in the app; tests inject others).
+/// Finds a solver by name (`registry::by_name` in the app; tests inject others).
 pub type Lookup = fn(&str) -> Option<Box<dyn Solver + Send + Sync>>;
 
 /// The name of the solver thread (the panic hook leaves the terminal alone there).
@@ -32,12 +37,23 @@ const HEARTBEAT: Duration = Duration::from_millis(50);
 pub struct Request {
     /// The trip as it is now.
     pub trip: Trip,
-    /// A name of `solve::SOLVER_NAMES`.
+    /// A name of the solver registry.
     pub solver: String,
     /// When to stop.
     pub stop: StopRule,
     /// The seed.
     pub seed: u64,
+    /// A re-plan of the same trip with other weights: what to reuse.
+    pub reuse: Option<Reuse>,
+}
+
+/// What a re-plan after a weights change reuses (docs/tui.md, "Re-planning").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reuse {
+    /// The instance of the trip as it was (its normalisers are kept).
+    pub inst: Arc<Instance>,
+    /// The plan to start from.
+    pub warm: Vec<Stop>,
 }
 
 /// A finished solve.
@@ -46,15 +62,19 @@ pub struct Solved {
     /// The trip that was solved.
     pub trip: Trip,
     /// Its compiled instance.
-    pub inst: Instance,
+    pub inst: Arc<Instance>,
     /// What the solver returned.
     pub solution: Solution,
     /// The plan evaluated in full.
     pub report: Report,
+    /// The plan JSON, with the diagnostics of an infeasible trip.
+    pub plan: Option<PlanJson>,
     /// Wall-clock seconds of the solve.
     pub wall_s: f64,
     /// True when it was stopped early.
     pub cancelled: bool,
+    /// True for a plan of a solve still running (a new best shown live).
+    pub live: bool,
 }
 
 /// How a job ended.
@@ -71,6 +91,13 @@ pub enum Outcome {
 /// A message from the worker.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Update {
+    /// A job's trip is compiled; its progress follows.
+    Compiled {
+        /// The job.
+        job: u64,
+        /// The instance its routes index.
+        inst: Arc<Instance>,
+    },
     /// Progress of a running job.
     Progress {
         /// The job.
@@ -116,7 +143,7 @@ pub struct Worker {
 impl Worker {
     /// Starts the solver thread with the crate's solvers.
     pub fn spawn() -> std::io::Result<Worker> {
-        Worker::spawn_with(solve::by_name)
+        Worker::spawn_with(registry::by_name)
     }
 
     /// Starts the solver thread with another solver lookup.
@@ -242,7 +269,8 @@ pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// Compiles, solves and evaluates one request.
+/// Compiles (or, for a weights change, reuses) the trip, tells the UI, and
+/// plans it through the pipeline.
 fn solve_one(
     job: u64,
     request: Request,
@@ -250,31 +278,42 @@ fn solve_one(
     tx: &Sender<Update>,
     lookup: Lookup,
 ) -> Outcome {
-    let started = Instant::now();
-    let inst = match solve::prepare(&request.trip) {
-        Ok(inst) => inst,
-        Err(e) => return Outcome::Failed(format!("cannot plan this trip: {e}")),
-    };
     let Some(solver) = lookup(&request.solver) else {
         return Outcome::Failed(format!("unknown solver `{}`", request.solver));
     };
+    let (inst, warm) = match request.reuse {
+        Some(r) => (
+            Arc::new(pipeline::reweighted(&r.inst, &request.trip)),
+            Some(r.warm),
+        ),
+        None => match solve::prepare(&request.trip) {
+            Ok(inst) => (Arc::new(inst), None),
+            Err(e) => return Outcome::Failed(format!("cannot plan this trip: {e}")),
+        },
+    };
+    let _ = tx.send(Update::Compiled {
+        job,
+        inst: Arc::clone(&inst),
+    });
     let sink = Sink {
         job,
         tx: tx.clone(),
         last: Mutex::new(None),
     };
-    let mut ctx = Context::new(request.stop, request.seed, &sink).with_cancel(Arc::clone(flag));
-    let solution = solver.solve(&inst, &mut ctx);
-    let report = Report::new(&inst, &solution.route);
-    let cancelled = flag.load(Ordering::Relaxed);
-    let wall_s = started.elapsed().as_secs_f64();
+    let req = solve::Request {
+        warm,
+        ..solve::Request::new(request.solver.clone(), request.stop, request.seed)
+    };
+    let p = pipeline::plan_instance(inst, solver.as_ref(), &req, &sink, Arc::clone(flag));
     Outcome::Solved(Box::new(Solved {
         trip: request.trip,
-        inst,
-        solution,
-        report,
-        wall_s,
-        cancelled,
+        inst: p.instance,
+        solution: p.solution,
+        report: p.report,
+        plan: Some(p.plan),
+        wall_s: p.wall_s,
+        cancelled: p.cancelled,
+        live: false,
     }))
 }
 

@@ -6,21 +6,22 @@ use std::fmt;
 use std::str::FromStr;
 use std::time::Duration;
 
-use super::params::{self, number};
 use super::presets::EXPERIMENTS;
-use crate::solve::{self, Solver, StopRule};
+use crate::solve::registry::{self, Built, ParamError};
+use crate::solve::{Patience, StopRule};
 
 /// Parameters every solver takes, applied by the runner: `time` (seconds;
-/// replaces the run's budget), `iterations` (replaces it too) and `max_n`
-/// (skip trips with more events).
-pub const RUN_PARAMS: &[&str] = &["time", "iterations", "max_n"];
+/// replaces the run's budget), `iterations` (replaces it too), `early`
+/// (`on` or `off`: stop when converged) and `max_n` (skip trips with more
+/// events).
+pub const RUN_PARAMS: &[&str] = &["time", "iterations", "early", "max_n"];
 
 /// A solver with parameters, as given on the command line.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SolverSpec {
     /// The text it was parsed from; the column label in the results.
     pub label: String,
-    /// The solver name (one of [`solve::SOLVER_NAMES`]).
+    /// The solver name (one of [`registry::SOLVERS`]).
     pub name: String,
     /// `key=value` parameters, in the order given.
     pub params: Vec<(String, String)>,
@@ -41,7 +42,7 @@ pub enum SpecError {
         param: String,
     },
     /// A solver name this build does not have.
-    #[error("unknown solver {0:?}; choose one of {names}", names = solve::SOLVER_NAMES.join(", "))]
+    #[error("unknown solver {0:?}; choose one of {names}", names = registry::names().join(", "))]
     UnknownSolver(String),
     /// A parameter the solver does not take.
     #[error("{spec}: solver {solver} has no parameter {key:?}{known}")]
@@ -108,26 +109,20 @@ impl fmt::Display for SolverSpec {
 impl SolverSpec {
     /// The solver with these parameters (the defaults for the rest); the
     /// run parameters of [`RUN_PARAMS`] are not passed to the solver.
-    pub fn build(&self) -> Result<Box<dyn Solver + Send + Sync>, SpecError> {
-        if !solve::SOLVER_NAMES.contains(&self.name.as_str()) {
-            return Err(SpecError::UnknownSolver(self.name.clone()));
-        }
+    pub fn build(&self) -> Result<Built, SpecError> {
+        let entry =
+            registry::find(&self.name).ok_or_else(|| SpecError::UnknownSolver(self.name.clone()))?;
         self.stop(StopRule::default())?;
         self.max_n()?;
-        let own = self.solver_params();
-        match self.name.as_str() {
-            "tabu" => params::build_tabu(self, &own),
-            "alns" => params::build_alns(self, &own),
-            "aco" => params::build_aco(self, &own),
-            "auto" => params::build_auto(self, &own),
-            _ => {
-                if let Some((key, _)) = own.first() {
-                    return Err(self.unknown(key, &[]));
-                }
-                solve::by_name(&self.name)
-                    .ok_or_else(|| SpecError::UnknownSolver(self.name.clone()))
-            }
-        }
+        entry.build(&self.solver_params()).map_err(|e| match e {
+            ParamError::Unknown { key, known } => self.unknown(&key, known),
+            ParamError::Bad { key, value, why } => self.bad(&key, &value, &why),
+            ParamError::UnknownSolver(name) => SpecError::UnknownSolver(name),
+            ParamError::NotKeyValue(param) => SpecError::NotKeyValue {
+                spec: self.label.clone(),
+                param,
+            },
+        })
     }
 
     /// The parameters meant for the solver itself.
@@ -145,7 +140,7 @@ impl SolverSpec {
         for (key, value) in &self.params {
             match key.as_str() {
                 "time" => {
-                    let s: f64 = number(self, key, value, "seconds > 0")?;
+                    let s: f64 = self.number(key, value, "seconds > 0")?;
                     if !(s.is_finite() && s > 0.0) {
                         return Err(self.bad(key, value, "seconds > 0"));
                     }
@@ -153,8 +148,15 @@ impl SolverSpec {
                     stop.max_iterations = None;
                 }
                 "iterations" => {
-                    stop.max_iterations = Some(number(self, key, value, "a whole number ≥ 1")?);
+                    stop.max_iterations = Some(self.number(key, value, "a whole number ≥ 1")?);
                     stop.time_limit = None;
+                }
+                "early" => {
+                    stop.early = match value.as_str() {
+                        "on" => Some(Patience::default()),
+                        "off" => None,
+                        _ => return Err(self.bad(key, value, "on or off")),
+                    }
                 }
                 _ => {}
             }
@@ -165,26 +167,26 @@ impl SolverSpec {
     /// The largest trip size this solver runs on (`max_n`), if limited.
     pub fn max_n(&self) -> Result<Option<usize>, SpecError> {
         match self.params.iter().rev().find(|(k, _)| k == "max_n") {
-            Some((key, value)) => Ok(Some(number(self, key, value, "a whole number of events")?)),
+            Some((key, value)) => Ok(Some(self.number(key, value, "a whole number of events")?)),
             None => Ok(None),
         }
     }
 
-    pub(super) fn unknown(&self, key: &str, known: &[&str]) -> SpecError {
-        let known = if known.is_empty() {
-            " (it takes none)".to_string()
-        } else {
-            format!(" (it takes {})", known.join(", "))
-        };
+    /// A run parameter's value parsed as `T`.
+    fn number<T: std::str::FromStr>(&self, key: &str, value: &str, what: &str) -> Result<T, SpecError> {
+        value.parse::<T>().map_err(|_| self.bad(key, value, what))
+    }
+
+    fn unknown(&self, key: &str, known: &[&str]) -> SpecError {
         SpecError::UnknownParam {
             spec: self.label.clone(),
             solver: self.name.clone(),
             key: key.to_string(),
-            known,
+            known: registry::known_text(known),
         }
     }
 
-    pub(super) fn bad(&self, key: &str, value: &str, why: &str) -> SpecError {
+    fn bad(&self, key: &str, value: &str, why: &str) -> SpecError {
         SpecError::BadValue {
             spec: self.label.clone(),
             key: key.to_string(),

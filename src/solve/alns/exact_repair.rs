@@ -24,7 +24,8 @@ use crate::eval::{Stop, Summary};
 use crate::solve::Context;
 use crate::solve::mip::{self, MipOptions};
 use crate::solve::moves::insertion::{Slot, slots};
-use crate::solve::moves::{Search, better};
+use crate::solve::better;
+use crate::solve::moves::Search;
 
 /// Limits of the exact repair.
 #[derive(Debug, Clone, Copy, PartialEq)]

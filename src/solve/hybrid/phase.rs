@@ -5,8 +5,7 @@ use std::sync::Mutex;
 
 use crate::eval::{Cost, Stop};
 use crate::instance::Instance;
-use crate::solve::moves::{better, shown};
-use crate::solve::{Context, Progress, ProgressEvent, Solution};
+use crate::solve::{Context, Progress, ProgressEvent, Solution, better, shown};
 
 /// The state of a hybrid run.
 pub struct Run<'i, 'c, 'p> {
@@ -30,18 +29,22 @@ pub struct Run<'i, 'c, 'p> {
 }
 
 impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
-    /// Starts from a plan (BFD) and reports it.
+    /// Starts from a plan (BFD, or the start it was given: `found_by`)
+    /// and reports it.
     pub fn new(
         inst: &'i Instance,
         ctx: &'c mut Context<'p>,
         best: Vec<Stop>,
         cost: Cost,
+        found_by: &str,
     ) -> Run<'i, 'c, 'p> {
+        ctx.mark_best();
         ctx.progress.report(ProgressEvent::NewBest {
             iteration: 0,
             objective: shown(&cost),
             feasible: cost.feasible(),
             elapsed_s: ctx.elapsed_s(),
+            route: Some(best.clone()),
         });
         Run {
             inst,
@@ -51,7 +54,7 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
             iterations: 0,
             optimal: false,
             bound: None,
-            found_by: "bfd".into(),
+            found_by: found_by.into(),
             stats: Vec::new(),
             phase_started: 0.0,
         }
@@ -65,8 +68,17 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
         });
     }
 
-    /// Takes a phase's result: its plan when better, its bound, its statistics.
-    pub fn take(&mut self, name: &str, sol: Solution) {
+    /// True when a proven bound is within `gap` (relative) of the best plan.
+    pub fn gap_within(&self, gap: f64) -> bool {
+        self.cost.feasible()
+            && self
+                .bound
+                .is_some_and(|b| self.cost.objective - b <= gap * self.cost.objective.abs().max(1e-9))
+    }
+
+    /// Takes a phase's result: its plan when better, its bound, its
+    /// statistics; true when the plan was better.
+    pub fn take(&mut self, name: &str, sol: Solution) -> bool {
         self.iterations += sol.iterations;
         let improved = better(&sol.cost, &self.cost);
         if improved {
@@ -94,6 +106,7 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
         for (k, v) in sol.stats {
             self.stats.push((format!("{name} {k}"), v));
         }
+        improved
     }
 
     /// The hybrid's solution; reports `Finished`.
@@ -159,6 +172,7 @@ impl Progress for Relay<'_> {
                 objective,
                 feasible,
                 elapsed_s,
+                route,
             } => {
                 let new = match self.best.lock() {
                     Ok(mut b) => {
@@ -177,6 +191,7 @@ impl Progress for Relay<'_> {
                         objective,
                         feasible,
                         elapsed_s: self.t0 + elapsed_s,
+                        route,
                     });
                 }
             }

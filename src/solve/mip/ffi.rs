@@ -84,6 +84,7 @@ impl<'a> Watch<'a> {
                 objective,
                 feasible: true,
                 elapsed_s,
+                route: None,
             });
         }
         if kind == highs_sys::kHighsCallbackMipInterrupt as c_int

@@ -2,7 +2,7 @@
 //! greedy charging planner when they leave the range short; and the check
 //! that a route keeps the fixed order.
 
-use super::better;
+use crate::solve::better;
 use crate::eval::{Cost, KM_EPS, Stop, Visit, evaluate, plan_charging};
 use crate::instance::Instance;
 

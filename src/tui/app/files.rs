@@ -31,6 +31,8 @@ pub enum PickerPurpose {
     ExportIcs,
     /// Export the plan as GeoJSON.
     ExportGeojson,
+    /// Export the plan as the plan JSON.
+    ExportPlan,
 }
 
 impl PickerPurpose {
@@ -38,7 +40,10 @@ impl PickerPurpose {
     pub fn writes(self) -> bool {
         matches!(
             self,
-            PickerPurpose::SaveAs { .. } | PickerPurpose::ExportIcs | PickerPurpose::ExportGeojson
+            PickerPurpose::SaveAs { .. }
+                | PickerPurpose::ExportIcs
+                | PickerPurpose::ExportGeojson
+                | PickerPurpose::ExportPlan
         )
     }
 }
@@ -265,6 +270,10 @@ impl App {
                 let p = self.export_default("geojson");
                 (Input::new(p.display().to_string()), Vec::new())
             }
+            PickerPurpose::ExportPlan => {
+                let p = self.export_default("plan.json");
+                (Input::new(p.display().to_string()), Vec::new())
+            }
         };
         self.overlay = Some(Overlay::Picker(Picker {
             purpose,
@@ -329,7 +338,9 @@ impl App {
                         self.import_calendar(&target);
                         return;
                     }
-                    PickerPurpose::ExportIcs | PickerPurpose::ExportGeojson => {
+                    PickerPurpose::ExportIcs
+                    | PickerPurpose::ExportGeojson
+                    | PickerPurpose::ExportPlan => {
                         match self.export_plan(p.purpose, &target) {
                             Ok(()) => return,
                             Err(e) => p.error = Some(e),

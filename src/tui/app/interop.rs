@@ -102,9 +102,13 @@ impl App {
         }
     }
 
-    /// The current plan as the plan JSON (DESIGN §7), with the trip it was made for.
-    fn plan_json(&self) -> Option<(&crate::model::Trip, PlanJson)> {
+    /// The current plan as the plan JSON (DESIGN §7), with the trip it was
+    /// made for: the pipeline's, diagnostics included; a live plan's is made here.
+    pub(super) fn plan_json(&self) -> Option<(&crate::model::Trip, PlanJson)> {
         let s = self.plan.as_ref()?;
+        if let Some(plan) = &s.plan {
+            return Some((&s.trip, plan.clone()));
+        }
         let meta = PlanMeta {
             solver: s.solution.solver.clone(),
             optimal: s.solution.optimal,
@@ -140,6 +144,12 @@ impl App {
                 let text = serde_json::to_string_pretty(&value)
                     .map_err(|e| format!("cannot write the GeoJSON: {e}"))?;
                 (format!("{text}\n"), format!("GeoJSON, {n} features"))
+            }
+            PickerPurpose::ExportPlan => {
+                let text = serde_json::to_string_pretty(&plan)
+                    .map_err(|e| format!("cannot write the plan JSON: {e}"))?;
+                let n = plan.stops.len();
+                (format!("{text}\n"), format!("plan JSON, {n} stops"))
             }
             _ => return Err("not an export".into()),
         };

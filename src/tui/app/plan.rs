@@ -1,15 +1,20 @@
-//! Planning: the linked sliders (a change re-plans), the solver choice and
-//! budget, start / stop, and the worker's messages (latest request wins:
-//! messages of jobs we no longer wait for are dropped).
+//! Planning: the linked sliders (a change re-plans, reusing the compiled
+//! trip and starting from the current plan), the solver choice, budget and
+//! early stop, start / stop, and the worker's messages (latest request wins:
+//! messages of jobs we no longer wait for are dropped). Each new best route
+//! of the running job is shown as a plan at once ([`super::live`]).
 
 use std::hash::{DefaultHasher, Hash, Hasher};
+use std::sync::Arc;
 use std::time::Duration;
 
 use super::App;
-use crate::solve::{ProgressEvent, SOLVER_NAMES, StopRule};
+use super::live::Live;
+use crate::model::Trip;
+use crate::solve::{Patience, ProgressEvent, StopRule, registry};
 use crate::tui::action::Action;
 use crate::tui::sliders;
-use crate::tui::worker::{Outcome, Request, Update};
+use crate::tui::worker::{Outcome, Request, Reuse, Update};
 
 /// The budgets offered, seconds.
 pub const BUDGETS_S: &[u64] = &[1, 2, 5, 10, 15, 30, 60, 120];
@@ -17,7 +22,6 @@ pub const BUDGETS_S: &[u64] = &[1, 2, 5, 10, 15, 30, 60, 120];
 pub const DEFAULT_BUDGET: usize = 4;
 /// Points of the best-objective chart kept.
 const HISTORY: usize = 2000;
-
 /// What the worker is doing for the app.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum RunState {
@@ -66,16 +70,18 @@ pub struct Readout {
 
 /// The solver shown first: `auto` when there is one.
 pub fn default_solver() -> usize {
-    SOLVER_NAMES.iter().position(|s| *s == "auto").unwrap_or(0)
+    registry::position("auto").unwrap_or(0)
 }
 
-/// How a solver is called in the UI: MIP, TS, ALNS, ACO, BFD, auto.
-pub fn solver_label(name: &str) -> String {
-    match name {
-        "tabu" | "ts" => "TS".into(),
-        "mip" | "alns" | "aco" | "bfd" => name.to_uppercase(),
-        other => other.to_string(),
-    }
+/// True when two trips differ in their weights at most.
+fn same_but_weights(a: &Trip, b: &Trip) -> bool {
+    let mut a = a.clone();
+    let p = &b.preferences;
+    a.preferences.distance = p.distance;
+    a.preferences.time = p.time;
+    a.preferences.charge = p.charge;
+    a.preferences.epsilon = p.epsilon;
+    a == *b
 }
 
 /// A key for "the same trip" (weights included).
@@ -94,10 +100,9 @@ impl App {
 
     /// The solver chosen.
     pub fn solver_name(&self) -> &'static str {
-        SOLVER_NAMES
+        registry::SOLVERS
             .get(self.solver.choice)
-            .copied()
-            .unwrap_or("bfd")
+            .map_or("bfd", |e| e.name)
     }
 
     /// Preferences pane actions.
@@ -141,25 +146,39 @@ impl App {
 
     /// Solver pane actions.
     pub(super) fn on_solver(&mut self, action: &Action) {
-        let n = SOLVER_NAMES.len().max(1);
+        let n = registry::SOLVERS.len().max(1);
         let s = &mut self.solver;
         match action {
             Action::NextSolver => s.choice = (s.choice + 1) % n,
             Action::PrevSolver => s.choice = (s.choice + n - 1) % n,
             Action::BudgetUp => s.budget = (s.budget + 1).min(BUDGETS_S.len() - 1),
             Action::BudgetDown => s.budget = s.budget.saturating_sub(1),
+            Action::ToggleEarlyStop => s.early_stop = !s.early_stop,
             _ => {}
         }
     }
 
-    /// The stop rule of a new solve: the iteration limit when set (replay), else the budget.
+    /// The stop rule of a new solve: the iteration limit when set (replay),
+    /// else the budget; with the early stop unless it is switched off.
     fn stop_rule(&self) -> StopRule {
-        match self.opts.iterations {
+        let mut stop = match self.opts.iterations {
             Some(n) => StopRule::iterations(n),
             None => StopRule::time(Duration::from_secs(
                 BUDGETS_S[self.solver.budget.min(BUDGETS_S.len() - 1)],
             )),
-        }
+        };
+        stop.early = self.solver.early_stop.then(Patience::default);
+        stop
+    }
+
+    /// What a solve can reuse: the current plan's instance and route when
+    /// only the weights changed since (an edit recompiles).
+    fn reuse(&self) -> Option<Reuse> {
+        let p = self.plan.as_ref()?;
+        (p.trip != self.trip && same_but_weights(&p.trip, &self.trip)).then(|| Reuse {
+            inst: Arc::clone(&p.inst),
+            warm: p.solution.route.clone(),
+        })
     }
 
     /// Asks the worker for a plan of the trip as it is now.
@@ -180,13 +199,22 @@ impl App {
             solver: self.solver_name().to_string(),
             stop: self.stop_rule(),
             seed: self.opts.seed,
+            reuse: self.reuse(),
         };
         let Some(worker) = self.worker.as_mut() else {
             self.warn("the solver thread is not running");
             return;
         };
+        let trip = request.trip.clone();
         let job = worker.submit(request);
+        if let Some(p) = self.plan.as_mut() {
+            p.live = false;
+        }
         self.solver.run = RunState::Running { job };
+        self.solver.live = Live {
+            trip: Some(trip),
+            ..Live::default()
+        };
         self.solver.readout = Readout {
             solver: self.solver_name().to_string(),
             ..Readout::default()
@@ -210,8 +238,12 @@ impl App {
             return;
         };
         match update {
+            Update::Compiled { job, inst } if job == current => self.solver.live.inst = Some(inst),
             Update::Progress { job, event } if job == current => self.on_progress(event),
-            Update::Done { job, outcome } if job == current => self.on_done(outcome),
+            Update::Done { job, outcome } if job == current => {
+                self.solver.live = Live::default();
+                self.on_done(outcome)
+            }
             _ => {}
         }
     }
@@ -240,6 +272,7 @@ impl App {
                 objective,
                 feasible,
                 elapsed_s,
+                route,
             } => {
                 r.iteration = r.iteration.max(iteration);
                 r.elapsed_s = elapsed_s;
@@ -248,6 +281,10 @@ impl App {
                 if r.history.len() < HISTORY {
                     r.history
                         .push((if mask { iteration as f64 } else { elapsed_s }, objective));
+                }
+                if let Some(route) = route {
+                    self.solver.live.pending = Some(route);
+                    self.flush_live(false);
                 }
             }
             ProgressEvent::Bound { bound, .. } => r.bound = Some(bound),

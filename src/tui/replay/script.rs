@@ -8,6 +8,7 @@
 //! date 2026-12-14        # "today", the first day of a new trip (default 2026-12-14)
 //! size 120x40            # the screen (default: the --size option)
 //! tz Europe/Berlin       # the zone calendar imports convert to (default Europe/Berlin)
+//! early-stop off         # run the whole budget (default on: stop when converged)
 //! # steps
 //! key a                  # one or more keys: a, K, enter, esc, tab, ctrl-s, shift-up, f1, space
 //! keys j j enter         # the same
@@ -15,6 +16,7 @@
 //! resize 80x24
 //! click 10 5             # left click at column 10, row 5 (from 0)
 //! wait                   # wait for the solver to finish (at most 120 s)
+//! wait-plan              # wait until the running solve shows its first plan (or finishes)
 //! snapshot after-solve   # writes after-solve.txt
 //! expect Charging        # fails the replay unless the screen shows this text
 //! expect-not panicked    # fails it if the screen shows this text
@@ -40,6 +42,8 @@ pub struct Settings {
     pub size: Option<(u16, u16)>,
     /// The local zone of calendar imports.
     pub tz: chrono_tz::Tz,
+    /// Stop the solver when converged.
+    pub early_stop: bool,
 }
 
 impl Default for Settings {
@@ -51,6 +55,7 @@ impl Default for Settings {
             date: NaiveDate::from_ymd_opt(2026, 12, 14).unwrap_or_default(),
             size: None,
             tz: crate::interop::tz::DEFAULT_TZ,
+            early_stop: true,
         }
     }
 }
@@ -68,6 +73,8 @@ pub enum Step {
     Click(u16, u16),
     /// Wait for the solver.
     Wait,
+    /// Wait for the running solve's first plan on screen.
+    WaitPlan,
     /// Write the screen to `<name>.txt`.
     Snapshot(String),
     /// The screen must show this text.
@@ -126,7 +133,7 @@ pub fn parse(text: &str) -> Result<Script, String> {
         };
         let setting = matches!(
             word,
-            "seed" | "iterations" | "solver" | "date" | "size" | "tz"
+            "seed" | "iterations" | "solver" | "date" | "size" | "tz" | "early-stop"
         );
         if setting && !script.steps.is_empty() {
             return Err(err(format!("`{word}` must come before the first step")));
@@ -156,6 +163,14 @@ pub fn parse(text: &str) -> Result<Script, String> {
             }
             "size" => {
                 s.size = Some(parse_size(arg).map_err(err)?);
+                None
+            }
+            "early-stop" => {
+                s.early_stop = match arg {
+                    "on" => true,
+                    "off" => false,
+                    _ => return Err(err(format!("`{arg}` is not on or off"))),
+                };
                 None
             }
             "tz" => {
@@ -193,6 +208,7 @@ pub fn parse(text: &str) -> Result<Script, String> {
                 Some(Step::Click(*x, *y))
             }
             "wait" | "wait-for-solver" => Some(Step::Wait),
+            "wait-plan" => Some(Step::WaitPlan),
             "terminate" => Some(Step::Terminate),
             "snapshot" => {
                 let ok = !arg.is_empty()

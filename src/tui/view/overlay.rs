@@ -230,6 +230,7 @@ fn render_picker(app: &App, p: &Picker, area: Rect, buf: &mut Buffer) -> Option<
         PickerPurpose::ImportIcs => "Import a calendar (.ics) into this trip",
         PickerPurpose::ExportIcs => "Export the plan as a calendar (.ics)",
         PickerPurpose::ExportGeojson => "Export the plan as GeoJSON",
+        PickerPurpose::ExportPlan => "Export the plan as JSON",
     };
     let inner = popup(title, picker_rect(p, area), buf);
     let w = inner.width as usize;
@@ -255,7 +256,10 @@ fn render_picker(app: &App, p: &Picker, area: Rect, buf: &mut Buffer) -> Option<
         (None, PickerPurpose::SaveAs { .. }) => {
             Span::styled("Enter saves (folders are created)", gray)
         }
-        (None, PickerPurpose::ExportIcs | PickerPurpose::ExportGeojson) => Span::styled(
+        (
+            None,
+            PickerPurpose::ExportIcs | PickerPurpose::ExportGeojson | PickerPurpose::ExportPlan,
+        ) => Span::styled(
             fit("Enter writes the file (a file there is kept as .bak)", w),
             gray,
         ),

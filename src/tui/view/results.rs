@@ -68,6 +68,8 @@ impl Widget for &ResultsView<'_> {
         let app = self.app;
         let stale = if app.plan_is_stale() {
             "stale: the trip changed"
+        } else if app.plan.as_ref().is_some_and(|p| p.live) {
+            "improving…"
         } else {
             ""
         };

@@ -11,7 +11,8 @@ use ratatui::widgets::{Axis, Chart, Dataset, Gauge, GraphType, Widget};
 
 use super::{fit, pane_block};
 use crate::tui::action::Pane;
-use crate::tui::app::{App, BUDGETS_S, RunState, solver_label};
+use crate::solve::registry::label as solver_label;
+use crate::tui::app::{App, BUDGETS_S, RunState};
 
 /// The solver pane over the app.
 pub struct SolverView<'a> {
@@ -41,6 +42,11 @@ impl<'a> SolverView<'a> {
             ),
             Span::raw(" ▶  budget "),
             Span::styled(budget, Style::new().add_modifier(Modifier::BOLD)),
+            Span::raw(if app.solver.early_stop {
+                ""
+            } else {
+                ", all of it"
+            }),
         ])
     }
 

@@ -1,4 +1,5 @@
 use super::*;
+use crate::solve::Context;
 use crate::solve::bfd::Bfd;
 use crate::tui::testutil::two_days;
 
@@ -10,6 +11,7 @@ fn request(solver: &str) -> Request {
         solver: solver.into(),
         stop: StopRule::iterations(5),
         seed: 1,
+        reuse: None,
     }
 }
 

@@ -1,26 +1,44 @@
-//! The parameters of each solver in a [`SolverSpec`], turned into the
-//! solver's own parameter struct.
+//! The parameters of each solver, `key=value`, turned into the solver's
+//! own parameter struct.
 
 use std::str::FromStr;
 
-use super::spec::{SolverSpec, SpecError};
-use crate::solve::Solver;
+use super::{Built, ParamError};
 
 /// A parameter value parsed as `T`.
-pub(super) fn number<T: FromStr>(
-    spec: &SolverSpec,
-    key: &str,
-    value: &str,
-    what: &str,
-) -> Result<T, SpecError> {
-    value.parse::<T>().map_err(|_| spec.bad(key, value, what))
+fn number<T: FromStr>(key: &str, value: &str, what: &str) -> Result<T, ParamError> {
+    value.parse::<T>().map_err(|_| bad(key, value, what))
+}
+
+/// A value that cannot be used.
+fn bad(key: &str, value: &str, why: &str) -> ParamError {
+    ParamError::Bad {
+        key: key.to_string(),
+        value: value.to_string(),
+        why: why.to_string(),
+    }
+}
+
+/// A parameter the solver does not take.
+fn unknown(key: &str, known: &'static [&'static str]) -> ParamError {
+    ParamError::Unknown {
+        key: key.to_string(),
+        known,
+    }
+}
+
+/// BFD, the MIP: no parameters.
+pub(super) fn build_plain(own: &[(String, String)], solver: Built) -> Result<Built, ParamError> {
+    match own.first() {
+        Some((key, _)) => Err(unknown(key, &[])),
+        None => Ok(solver),
+    }
 }
 
 /// Tabu search: `tenure` = `n/6`, `n/4`, `n/2`, `n`; `confirm`; `replan`.
 pub(super) fn build_tabu(
-    spec: &SolverSpec,
     own: &[(String, String)],
-) -> Result<Box<dyn Solver + Send + Sync>, SpecError> {
+) -> Result<Built, ParamError> {
     use crate::solve::tabu::{Tabu, TabuParams, Tenure};
     let mut p = TabuParams::default();
     for (key, value) in own {
@@ -31,12 +49,12 @@ pub(super) fn build_tabu(
                     "n/4" => Tenure::Quarter,
                     "n/2" => Tenure::Half,
                     "n" => Tenure::Full,
-                    _ => return Err(spec.bad(key, value, "one of n/6, n/4, n/2, n")),
+                    _ => return Err(bad(key, value, "one of n/6, n/4, n/2, n")),
                 }
             }
-            "confirm" => p.confirm = number(spec, key, value, "a whole number ≥ 1")?,
-            "replan" => p.replan_every = number(spec, key, value, "a whole number of iterations")?,
-            _ => return Err(spec.unknown(key, &["tenure", "confirm", "replan"])),
+            "confirm" => p.confirm = number(key, value, "a whole number ≥ 1")?,
+            "replan" => p.replan_every = number(key, value, "a whole number of iterations")?,
+            _ => return Err(unknown(key, &["tenure", "confirm", "replan"])),
         }
     }
     Ok(Box::new(Tabu { params: p }))
@@ -48,18 +66,17 @@ pub(super) fn build_tabu(
 /// `worst`, `related`) or `all`; the exact repair's limits `exact_max`
 /// (events), `exact_nodes`, `exact_time` (seconds per repair).
 pub(super) fn build_alns(
-    spec: &SolverSpec,
     own: &[(String, String)],
-) -> Result<Box<dyn Solver + Send + Sync>, SpecError> {
+) -> Result<Built, ParamError> {
     use crate::solve::alns::{Alns, AlnsParams, Destroy, Dod, Repair};
     let mut p = AlnsParams::default();
     let (mut kind, mut share, mut lo, mut hi) = ("fixed".to_string(), 0.5, 0.1, 0.9);
-    let unit = |key: &str, value: &str| -> Result<f64, SpecError> {
-        let v: f64 = number(spec, key, value, "a share between 0 and 1")?;
+    let unit = |key: &str, value: &str| -> Result<f64, ParamError> {
+        let v: f64 = number(key, value, "a share between 0 and 1")?;
         if (0.0..=1.0).contains(&v) {
             Ok(v)
         } else {
-            Err(spec.bad(key, value, "a share between 0 and 1"))
+            Err(bad(key, value, "a share between 0 and 1"))
         }
     };
     for (key, value) in own {
@@ -79,7 +96,7 @@ pub(super) fn build_alns(
                     "constructive" => vec![(Repair::Constructive, 1.0)],
                     "exact" => vec![(Repair::Exact, 1.0)],
                     "all" => AlnsParams::default().repair,
-                    _ => return Err(spec.bad(key, value, "random, constructive, exact or all")),
+                    _ => return Err(bad(key, value, "random, constructive, exact or all")),
                 }
             }
             "destroy" => {
@@ -88,14 +105,14 @@ pub(super) fn build_alns(
                     "worst" => vec![(Destroy::Worst, 1.0)],
                     "related" => vec![(Destroy::Related, 1.0)],
                     "all" => AlnsParams::default().destroy,
-                    _ => return Err(spec.bad(key, value, "random, worst, related or all")),
+                    _ => return Err(bad(key, value, "random, worst, related or all")),
                 }
             }
-            "exact_max" => p.exact.max = number(spec, key, value, "a whole number of events")?,
-            "exact_nodes" => p.exact.nodes = number(spec, key, value, "a whole number of nodes")?,
-            "exact_time" => p.exact.time_s = number(spec, key, value, "seconds")?,
+            "exact_max" => p.exact.max = number(key, value, "a whole number of events")?,
+            "exact_nodes" => p.exact.nodes = number(key, value, "a whole number of nodes")?,
+            "exact_time" => p.exact.time_s = number(key, value, "seconds")?,
             _ => {
-                return Err(spec.unknown(
+                return Err(unknown(
                     key,
                     &[
                         "dod",
@@ -122,17 +139,16 @@ pub(super) fn build_alns(
 /// ACO: `alpha`, `beta`, `rho`, `ants`, `ls` (descent steps on each
 /// iteration's best ant).
 pub(super) fn build_aco(
-    spec: &SolverSpec,
     own: &[(String, String)],
-) -> Result<Box<dyn Solver + Send + Sync>, SpecError> {
+) -> Result<Built, ParamError> {
     use crate::solve::aco::{Aco, AcoParams};
     let mut p = AcoParams::default();
-    let real = |key: &str, value: &str| -> Result<f64, SpecError> {
-        let v: f64 = number(spec, key, value, "a number ≥ 0")?;
+    let real = |key: &str, value: &str| -> Result<f64, ParamError> {
+        let v: f64 = number(key, value, "a number ≥ 0")?;
         if v.is_finite() && v >= 0.0 {
             Ok(v)
         } else {
-            Err(spec.bad(key, value, "a number ≥ 0"))
+            Err(bad(key, value, "a number ≥ 0"))
         }
     };
     for (key, value) in own {
@@ -142,17 +158,17 @@ pub(super) fn build_aco(
             "rho" => {
                 p.rho = real(key, value)?;
                 if p.rho > 1.0 {
-                    return Err(spec.bad(key, value, "a rate between 0 and 1"));
+                    return Err(bad(key, value, "a rate between 0 and 1"));
                 }
             }
             "ants" => {
-                p.ants = number(spec, key, value, "a whole number ≥ 1")?;
+                p.ants = number(key, value, "a whole number ≥ 1")?;
                 if p.ants == 0 {
-                    return Err(spec.bad(key, value, "a whole number ≥ 1"));
+                    return Err(bad(key, value, "a whole number ≥ 1"));
                 }
             }
-            "ls" => p.local_search = number(spec, key, value, "a whole number of steps")?,
-            _ => return Err(spec.unknown(key, &["alpha", "beta", "rho", "ants", "ls"])),
+            "ls" => p.local_search = number(key, value, "a whole number of steps")?,
+            _ => return Err(unknown(key, &["alpha", "beta", "rho", "ants", "ls"])),
         }
     }
     Ok(Box::new(Aco { params: p }))
@@ -162,9 +178,8 @@ pub(super) fn build_aco(
 /// `mip_max` (events), `mip_share`, `aco_s` (seconds per event),
 /// `aco_min` (iterations).
 pub(super) fn build_auto(
-    spec: &SolverSpec,
     own: &[(String, String)],
-) -> Result<Box<dyn Solver + Send + Sync>, SpecError> {
+) -> Result<Built, ParamError> {
     use crate::solve::hybrid::{Hybrid, HybridParams, Policy};
     let mut p = HybridParams::default();
     for (key, value) in own {
@@ -173,18 +188,18 @@ pub(super) fn build_auto(
                 p.policy = match value.as_str() {
                     "paper" => Policy::Paper,
                     "anytime" => Policy::Anytime,
-                    _ => return Err(spec.bad(key, value, "paper or anytime")),
+                    _ => return Err(bad(key, value, "paper or anytime")),
                 }
             }
-            "alns_share" => p.alns_share = number(spec, key, value, "a share between 0 and 1")?,
-            "mip_max" => p.mip_max_events = number(spec, key, value, "a whole number of events")?,
-            "mip_share" => p.mip_share = number(spec, key, value, "a share between 0 and 1")?,
-            "aco_s" => p.aco_s_per_event = number(spec, key, value, "seconds per event")?,
+            "alns_share" => p.alns_share = number(key, value, "a share between 0 and 1")?,
+            "mip_max" => p.mip_max_events = number(key, value, "a whole number of events")?,
+            "mip_share" => p.mip_share = number(key, value, "a share between 0 and 1")?,
+            "aco_s" => p.aco_s_per_event = number(key, value, "seconds per event")?,
             "aco_min" => {
-                p.aco_min_iterations = number(spec, key, value, "a whole number of iterations")?
+                p.aco_min_iterations = number(key, value, "a whole number of iterations")?
             }
             _ => {
-                return Err(spec.unknown(
+                return Err(unknown(
                     key,
                     &[
                         "policy",
@@ -200,7 +215,7 @@ pub(super) fn build_auto(
     }
     for (key, v) in [("alns_share", p.alns_share), ("mip_share", p.mip_share)] {
         if !(0.0..=1.0).contains(&v) {
-            return Err(spec.bad(key, &v.to_string(), "a share between 0 and 1"));
+            return Err(bad(key, &v.to_string(), "a share between 0 and 1"));
         }
     }
     Ok(Box::new(Hybrid { params: p }))

@@ -1,11 +1,12 @@
-//! The best plan so far and the progress reports around it, shared by the
-//! metaheuristics (STYLE habit 12).
+//! The incumbent: the best plan so far and the progress reports around it,
+//! shared by every solver (STYLE habit 12).
 
 use std::time::Instant;
 
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::Instance;
-use crate::solve::{Context, ProgressEvent, Solution};
+use super::{Context, ProgressEvent};
+use crate::solve::Solution;
 
 /// Seconds between two heartbeats.
 pub const HEARTBEAT_S: f64 = 0.1;
@@ -50,6 +51,7 @@ impl Tracker {
             found_at: 0,
             last_beat: None,
         };
+        ctx.mark_best();
         t.report(ctx, 0);
         t
     }
@@ -60,6 +62,7 @@ impl Tracker {
             objective: shown(&self.cost),
             feasible: self.cost.feasible(),
             elapsed_s: ctx.elapsed_s(),
+            route: Some(self.route.clone()),
         });
     }
 
@@ -72,6 +75,7 @@ impl Tracker {
         self.route.extend_from_slice(route);
         self.cost = *cost;
         self.found_at = iteration;
+        ctx.mark_best();
         self.report(ctx, iteration);
         true
     }
@@ -114,44 +118,5 @@ impl Tracker {
             solver,
             stats,
         }
-    }
-}
-
-/// The `k` smallest values offered, with their items, smallest first
-/// (earlier offers win ties).
-#[derive(Debug, Clone)]
-pub struct TopK<T> {
-    k: usize,
-    items: Vec<(f64, T)>,
-}
-
-impl<T: Copy> TopK<T> {
-    /// Keeps at most `k` items.
-    pub fn new(k: usize) -> TopK<T> {
-        TopK {
-            k,
-            items: Vec::with_capacity(k + 1),
-        }
-    }
-
-    /// Forgets every item.
-    pub fn clear(&mut self) {
-        self.items.clear();
-    }
-
-    /// Offers an item.
-    #[inline]
-    pub fn push(&mut self, value: f64, item: T) {
-        if self.k == 0 || (self.items.len() == self.k && value >= self.items[self.k - 1].0) {
-            return;
-        }
-        let at = self.items.partition_point(|(v, _)| *v <= value);
-        self.items.insert(at, (value, item));
-        self.items.truncate(self.k);
-    }
-
-    /// The items kept, smallest first.
-    pub fn items(&self) -> &[(f64, T)] {
-        &self.items
     }
 }
