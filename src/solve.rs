@@ -20,8 +20,8 @@ pub mod registry;
 pub mod tabu;
 
 pub use context::{
-    Context, HEARTBEAT_S, NoProgress, Patience, Progress, ProgressEvent, StopRule, Tracker,
-    better, shown,
+    Context, HEARTBEAT_S, NoProgress, Patience, Progress, ProgressEvent, StopRule, Tracker, better,
+    shown,
 };
 pub use pipeline::{PlanError, Planned, Request, plan};
 pub use registry::by_name;

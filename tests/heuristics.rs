@@ -11,8 +11,8 @@ use evplan::instance::Instance;
 use evplan::model::Trip;
 use evplan::solve::aco::{Aco, AcoParams};
 use evplan::solve::alns::{Alns, AlnsParams, Dod};
-use evplan::solve::hybrid::{Hybrid, HybridParams, Policy};
 use evplan::solve::better;
+use evplan::solve::hybrid::{Hybrid, HybridParams, Policy};
 use evplan::solve::moves::keeps_order;
 use evplan::solve::tabu::{Tabu, TabuParams, Tenure};
 use evplan::solve::{
@@ -44,7 +44,10 @@ fn by_name(name: &str) -> Box<dyn Solver + Send + Sync> {
 #[test]
 fn the_solvers_are_registered() {
     for name in NAMES {
-        assert!(solve::registry::names().contains(&name), "{name} is not listed");
+        assert!(
+            solve::registry::names().contains(&name),
+            "{name} is not listed"
+        );
         assert_eq!(by_name(name).name(), name);
     }
 }

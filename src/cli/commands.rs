@@ -65,7 +65,11 @@ pub fn check(path: &Path) -> i32 {
 
 /// The stop rule of `evplan solve` and the other front ends: the limits
 /// given, and the early stop unless `no_early_stop`.
-pub fn stop_rule(iterations: Option<u64>, time_limit: Option<f64>, no_early_stop: bool) -> StopRule {
+pub fn stop_rule(
+    iterations: Option<u64>,
+    time_limit: Option<f64>,
+    no_early_stop: bool,
+) -> StopRule {
     StopRule {
         max_iterations: iterations,
         time_limit: time_limit.map(Duration::from_secs_f64),

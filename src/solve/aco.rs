@@ -22,8 +22,8 @@
 mod build;
 
 use super::moves::{Search, block, insert, settle, swap};
-use super::{Tracker, better};
 use super::{Context, ProgressEvent, Solution, Solver, bfd};
+use super::{Tracker, better};
 use crate::eval::{Stop, plan_charging};
 use crate::instance::Instance;
 

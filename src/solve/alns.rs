@@ -34,8 +34,8 @@ use self::accept::Annealing;
 use self::exact_repair::ExactLimits;
 use self::select::{Outcome, Roulette};
 use super::moves::{Search, replan, settle};
-use super::{Tracker, better};
 use super::{Context, ProgressEvent, Solution, Solver, bfd};
+use super::{Tracker, better};
 use crate::eval::Stop;
 use crate::instance::{Instance, Kind};
 

@@ -347,9 +347,7 @@ impl Solver for Mip {
             // Stopped at a looser gap (an early stop), the plan is not proven optimal.
             optimal: out.status == MipStatus::Optimal
                 && (ctx.stop.early.is_none()
-                    || out
-                        .gap
-                        .is_none_or(|g| g <= MipOptions::default().rel_gap)),
+                    || out.gap.is_none_or(|g| g <= MipOptions::default().rel_gap)),
             bound: out.bound.filter(|_| feasible_bound),
             iterations: out.nodes,
             solver: self.name(),

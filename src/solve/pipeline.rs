@@ -82,7 +82,13 @@ pub fn plan(
 ) -> Result<Planned, PlanError> {
     let solver = registry::build(&req.solver)?;
     let inst = prepare(trip)?;
-    Ok(plan_instance(Arc::new(inst), solver.as_ref(), req, progress, cancel))
+    Ok(plan_instance(
+        Arc::new(inst),
+        solver.as_ref(),
+        req,
+        progress,
+        cancel,
+    ))
 }
 
 /// Plans an instance made by [`prepare`] (or a copy of one with other

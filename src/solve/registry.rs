@@ -197,10 +197,7 @@ mod tests {
     #[test]
     fn written_forms_parse_and_bad_ones_say_why() {
         assert_eq!(build("tabu:tenure=n/6").expect("builds").name(), "tabu");
-        assert!(matches!(
-            build("nosuch"),
-            Err(ParamError::UnknownSolver(_))
-        ));
+        assert!(matches!(build("nosuch"), Err(ParamError::UnknownSolver(_))));
         assert!(matches!(
             build("bfd:x=1"),
             Err(ParamError::Unknown { known: &[], .. })

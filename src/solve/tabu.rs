@@ -29,8 +29,8 @@
 //!   taken.
 
 use super::moves::{Move, Search, TopK, block, insert, replan, settle, swap};
-use super::{Tracker, better};
 use super::{Context, ProgressEvent, Solution, Solver, bfd};
+use super::{Tracker, better};
 use crate::eval::Stop;
 use crate::instance::Instance;
 

@@ -110,8 +110,8 @@ impl SolverSpec {
     /// The solver with these parameters (the defaults for the rest); the
     /// run parameters of [`RUN_PARAMS`] are not passed to the solver.
     pub fn build(&self) -> Result<Built, SpecError> {
-        let entry =
-            registry::find(&self.name).ok_or_else(|| SpecError::UnknownSolver(self.name.clone()))?;
+        let entry = registry::find(&self.name)
+            .ok_or_else(|| SpecError::UnknownSolver(self.name.clone()))?;
         self.stop(StopRule::default())?;
         self.max_n()?;
         entry.build(&self.solver_params()).map_err(|e| match e {
@@ -173,7 +173,12 @@ impl SolverSpec {
     }
 
     /// A run parameter's value parsed as `T`.
-    fn number<T: std::str::FromStr>(&self, key: &str, value: &str, what: &str) -> Result<T, SpecError> {
+    fn number<T: std::str::FromStr>(
+        &self,
+        key: &str,
+        value: &str,
+        what: &str,
+    ) -> Result<T, SpecError> {
         value.parse::<T>().map_err(|_| self.bad(key, value, what))
     }
 

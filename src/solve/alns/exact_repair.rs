@@ -22,10 +22,10 @@ use super::greedy_repair;
 use crate::eval::evaluate;
 use crate::eval::{Stop, Summary};
 use crate::solve::Context;
-use crate::solve::mip::{self, MipOptions};
-use crate::solve::moves::insertion::{Slot, slots};
 use crate::solve::better;
+use crate::solve::mip::{self, MipOptions};
 use crate::solve::moves::Search;
+use crate::solve::moves::insertion::{Slot, slots};
 
 /// Limits of the exact repair.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -3,9 +3,9 @@
 
 use std::time::Instant;
 
+use super::{Context, ProgressEvent};
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::Instance;
-use super::{Context, ProgressEvent};
 use crate::solve::Solution;
 
 /// Seconds between two heartbeats.

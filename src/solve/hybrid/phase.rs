@@ -71,9 +71,9 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
     /// True when a proven bound is within `gap` (relative) of the best plan.
     pub fn gap_within(&self, gap: f64) -> bool {
         self.cost.feasible()
-            && self
-                .bound
-                .is_some_and(|b| self.cost.objective - b <= gap * self.cost.objective.abs().max(1e-9))
+            && self.bound.is_some_and(|b| {
+                self.cost.objective - b <= gap * self.cost.objective.abs().max(1e-9)
+            })
     }
 
     /// Takes a phase's result: its plan when better, its bound, its

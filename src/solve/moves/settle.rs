@@ -2,9 +2,9 @@
 //! greedy charging planner when they leave the range short; and the check
 //! that a route keeps the fixed order.
 
-use crate::solve::better;
 use crate::eval::{Cost, KM_EPS, Stop, Visit, evaluate, plan_charging};
 use crate::instance::Instance;
+use crate::solve::better;
 
 /// The exact cost of `route` with its charge flags; when they leave the
 /// range short, also with charging re-planned by the greedy planner, and

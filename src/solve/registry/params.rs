@@ -36,9 +36,7 @@ pub(super) fn build_plain(own: &[(String, String)], solver: Built) -> Result<Bui
 }
 
 /// Tabu search: `tenure` = `n/6`, `n/4`, `n/2`, `n`; `confirm`; `replan`.
-pub(super) fn build_tabu(
-    own: &[(String, String)],
-) -> Result<Built, ParamError> {
+pub(super) fn build_tabu(own: &[(String, String)]) -> Result<Built, ParamError> {
     use crate::solve::tabu::{Tabu, TabuParams, Tenure};
     let mut p = TabuParams::default();
     for (key, value) in own {
@@ -65,9 +63,7 @@ pub(super) fn build_tabu(
 /// `destroy` = one operator (`random`, `constructive`, `exact`; `random`,
 /// `worst`, `related`) or `all`; the exact repair's limits `exact_max`
 /// (events), `exact_nodes`, `exact_time` (seconds per repair).
-pub(super) fn build_alns(
-    own: &[(String, String)],
-) -> Result<Built, ParamError> {
+pub(super) fn build_alns(own: &[(String, String)]) -> Result<Built, ParamError> {
     use crate::solve::alns::{Alns, AlnsParams, Destroy, Dod, Repair};
     let mut p = AlnsParams::default();
     let (mut kind, mut share, mut lo, mut hi) = ("fixed".to_string(), 0.5, 0.1, 0.9);
@@ -138,9 +134,7 @@ pub(super) fn build_alns(
 
 /// ACO: `alpha`, `beta`, `rho`, `ants`, `ls` (descent steps on each
 /// iteration's best ant).
-pub(super) fn build_aco(
-    own: &[(String, String)],
-) -> Result<Built, ParamError> {
+pub(super) fn build_aco(own: &[(String, String)]) -> Result<Built, ParamError> {
     use crate::solve::aco::{Aco, AcoParams};
     let mut p = AcoParams::default();
     let real = |key: &str, value: &str| -> Result<f64, ParamError> {
@@ -177,9 +171,7 @@ pub(super) fn build_aco(
 /// The hybrid `auto`: `policy` = `paper` or `anytime`; `alns_share`,
 /// `mip_max` (events), `mip_share`, `aco_s` (seconds per event),
 /// `aco_min` (iterations).
-pub(super) fn build_auto(
-    own: &[(String, String)],
-) -> Result<Built, ParamError> {
+pub(super) fn build_auto(own: &[(String, String)]) -> Result<Built, ParamError> {
     use crate::solve::hybrid::{Hybrid, HybridParams, Policy};
     let mut p = HybridParams::default();
     for (key, value) in own {
@@ -195,9 +187,7 @@ pub(super) fn build_auto(
             "mip_max" => p.mip_max_events = number(key, value, "a whole number of events")?,
             "mip_share" => p.mip_share = number(key, value, "a share between 0 and 1")?,
             "aco_s" => p.aco_s_per_event = number(key, value, "seconds per event")?,
-            "aco_min" => {
-                p.aco_min_iterations = number(key, value, "a whole number of iterations")?
-            }
+            "aco_min" => p.aco_min_iterations = number(key, value, "a whole number of iterations")?,
             _ => {
                 return Err(unknown(
                     key,

@@ -340,12 +340,10 @@ impl App {
                     }
                     PickerPurpose::ExportIcs
                     | PickerPurpose::ExportGeojson
-                    | PickerPurpose::ExportPlan => {
-                        match self.export_plan(p.purpose, &target) {
-                            Ok(()) => return,
-                            Err(e) => p.error = Some(e),
-                        }
-                    }
+                    | PickerPurpose::ExportPlan => match self.export_plan(p.purpose, &target) {
+                        Ok(()) => return,
+                        Err(e) => p.error = Some(e),
+                    },
                 }
             }
             other => {

@@ -10,8 +10,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, Gauge, GraphType, Widget};
 
 use super::{fit, pane_block};
-use crate::tui::action::Pane;
 use crate::solve::registry::label as solver_label;
+use crate::tui::action::Pane;
 use crate::tui::app::{App, BUDGETS_S, RunState};
 
 /// The solver pane over the app.
