@@ -29,18 +29,20 @@
 //! "Stopping early"): each heuristic phase ends when it has stalled (the
 //! [`super::Patience`] rule); the phases run in rounds, and a round that
 //! improves nothing ends the heuristics; the MIP then stops at a proven
-//! optimum or when the gap to its bound is below [`EARLY_GAP`]; and the
-//! budget stays the hard cap.
+//! optimum, when the gap to its bound is below [`EARLY_GAP`], or (with a
+//! time limit) when its incumbent has stalled ([`phase::Watchdog`]); and
+//! the budget stays the hard cap.
 
 mod phase;
 
+use std::sync::Arc;
 use std::time::Duration;
 
 use super::{Context, ProgressEvent, Solution, Solver, StopRule, better, bfd, registry};
 use crate::eval::{Stop, evaluate};
 use crate::instance::Instance;
 
-use phase::Relay;
+use phase::{Relay, Watchdog};
 
 /// The paper's rule: the MIP below this many events.
 pub const PAPER_MIP_BELOW: usize = 15;
@@ -353,10 +355,25 @@ fn run_phase(run: &mut phase::Run, method: Method, stop: StopRule, phase_no: u64
         .ctx
         .seed
         .wrapping_add(phase_no.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    let mut ctx = Context::new(stop, seed, &relay).with_cancel(run.ctx.cancel.clone());
     let Some(solver) = registry::by_name(method.name()) else {
         return false;
     };
+    // With an early stop and a time limit, the MIP stops when its incumbent
+    // has stalled (HiGHS obeys only its cancel flag).
+    let watchdog = match stop.early {
+        Some(p) if method == Method::Mip && stop.time_limit.is_some() => Some(Watchdog::new(
+            &relay,
+            Arc::clone(&run.ctx.cancel),
+            p,
+            run.ctx.elapsed_s(),
+        )),
+        _ => None,
+    };
+    let (progress, cancel): (&dyn super::Progress, _) = match &watchdog {
+        Some(w) => (w, Arc::clone(&w.stop)),
+        None => (&relay, Arc::clone(&run.ctx.cancel)),
+    };
+    let mut ctx = Context::new(stop, seed, progress).with_cancel(cancel);
     let sol = solver.improve(inst, &mut ctx, start);
     run.take(method.name(), sol)
 }

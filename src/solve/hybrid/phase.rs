@@ -1,11 +1,12 @@
 //! The hybrid's bookkeeping: the best plan across phases, the statistics,
 //! and the [`Relay`] that forwards a phase's progress on the hybrid's clock.
 
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 use crate::eval::{Cost, Stop};
 use crate::instance::Instance;
-use crate::solve::{Context, Progress, ProgressEvent, Solution, better, shown};
+use crate::solve::{Context, Patience, Progress, ProgressEvent, Solution, better, shown};
 
 /// The state of a hybrid run.
 pub struct Run<'i, 'c, 'p> {
@@ -202,5 +203,67 @@ impl Progress for Relay<'_> {
                 });
             }
         }
+    }
+}
+
+/// The early stop of the MIP phase (time-limited runs): forwards HiGHS's
+/// progress and sets the phase's own cancel flag when the outer run is
+/// cancelled or when the MIP's incumbent has not improved for the
+/// [`Patience`] — at least as long as the run had taken when the MIP
+/// started, and as long again as its last improvement took.
+pub struct Watchdog<'p> {
+    inner: &'p dyn Progress,
+    outer: Arc<AtomicBool>,
+    /// The flag the MIP obeys.
+    pub stop: Arc<AtomicBool>,
+    patience: Patience,
+    least_s: f64,
+    best_at_s: Mutex<f64>,
+}
+
+impl<'p> Watchdog<'p> {
+    /// A watchdog for a MIP phase that starts `run_s` seconds into the run.
+    pub fn new(
+        inner: &'p dyn Progress,
+        outer: Arc<AtomicBool>,
+        patience: Patience,
+        run_s: f64,
+    ) -> Watchdog<'p> {
+        Watchdog {
+            inner,
+            outer,
+            stop: Arc::new(AtomicBool::new(false)),
+            patience,
+            least_s: patience.min_s.max(run_s),
+            best_at_s: Mutex::new(0.0),
+        }
+    }
+
+    fn check(&self, event: &ProgressEvent) {
+        if self.outer.load(Ordering::Relaxed) {
+            self.stop.store(true, Ordering::Relaxed);
+        }
+        let Ok(mut at) = self.best_at_s.lock() else {
+            return;
+        };
+        match *event {
+            ProgressEvent::NewBest { elapsed_s, .. } => *at = elapsed_s,
+            ProgressEvent::Iteration { elapsed_s, .. } => {
+                if self
+                    .patience
+                    .exhausted(*at, elapsed_s - *at, self.least_s)
+                {
+                    self.stop.store(true, Ordering::Relaxed);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+impl Progress for Watchdog<'_> {
+    fn report(&self, event: ProgressEvent) {
+        self.check(&event);
+        self.inner.report(event);
     }
 }
