@@ -298,7 +298,7 @@ fn stat<'a>(s: &'a Solution, key: &str) -> Option<&'a str> {
 
 fn mip(inst: &Instance, stop: StopRule) -> Solution {
     let mut ctx = Context::new(stop, 1, &NoProgress);
-    Mip::default().solve(inst, &mut ctx)
+    Mip.solve(inst, &mut ctx)
 }
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
@@ -536,7 +536,7 @@ fn progress_is_reported_and_cancel_returns_the_warm_start() {
     let inst = prepare(&trip).expect("compiles");
     let rec = Record::default();
     let mut ctx = Context::new(StopRule::default(), 1, &rec);
-    let s = Mip::default().solve(&inst, &mut ctx);
+    let s = Mip.solve(&inst, &mut ctx);
     let events = rec.0.lock().expect("lock").clone();
     assert!(matches!(
         events.first(),

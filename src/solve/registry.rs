@@ -12,6 +12,9 @@ use super::{Solver, bfd, mip};
 /// A solver ready to run on any thread.
 pub type Built = Box<dyn Solver + Send + Sync>;
 
+/// A solver's builder: its `key=value` parameters to the solver.
+pub type Builder = fn(&[(String, String)]) -> Result<Built, ParamError>;
+
 /// One solver of the registry.
 #[derive(Debug, Clone, Copy)]
 pub struct Entry {
@@ -23,7 +26,7 @@ pub struct Entry {
     pub about: &'static str,
     /// The parameters it takes (`key=value`).
     pub params: &'static [&'static str],
-    build: fn(&[(String, String)]) -> Result<Built, ParamError>,
+    build: Builder,
 }
 
 impl Entry {

@@ -13,21 +13,20 @@ mod interop;
 mod live;
 mod mouse;
 mod nav;
+mod parts;
 mod plan;
 mod recover;
 
 use std::path::PathBuf;
 
-use chrono::NaiveDate;
-
 pub use files::{Picker, PickerPurpose, new_trip};
 pub use live::{LIVE_EVERY, Live};
+pub use parts::{Options, Overlay, PrefsPane, ResultsPane, SolverPane, Status, TripPane};
 pub use plan::{BUDGETS_S, Readout, RunState};
 pub use recover::RecoveryOffer;
 
 use super::action::{Action, Pane, ResultsView};
 use super::dirs::Dirs;
-use super::forms::Form;
 use super::keymap::{Context, Keymap};
 use super::worker::{Lookup, Solved, Worker};
 use crate::model::Trip;
@@ -35,110 +34,6 @@ use crate::model::validate::{Issue, Severity, validate};
 
 /// How many trip versions undo keeps.
 const UNDO_DEPTH: usize = 100;
-
-/// Settings fixed for the app's lifetime.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Options {
-    /// Hide wall-clock timings (the headless replay, so screens compare as text).
-    pub mask_timings: bool,
-    /// The solver seed.
-    pub seed: u64,
-    /// Stop solvers by iterations instead of the time budget (deterministic).
-    pub iterations: Option<u64>,
-    /// "Today": the first day of a new trip.
-    pub today: NaiveDate,
-    /// Relative paths typed in the file dialogs resolve here (`None`: the working folder).
-    pub base_dir: Option<PathBuf>,
-    /// The local zone calendar times are converted to on import.
-    pub tz: chrono_tz::Tz,
-}
-
-/// A line in the top bar.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Status {
-    /// The text.
-    pub text: String,
-    /// Shown as an error.
-    pub error: bool,
-}
-
-/// The trip pane's state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct TripPane {
-    /// The selected event (file order).
-    pub selected: usize,
-}
-
-/// The preferences pane's state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct PrefsPane {
-    /// The selected slider (0 distance, 1 time, 2 charge).
-    pub selected: usize,
-}
-
-/// The solver pane's state.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SolverPane {
-    /// Index into `solve::registry::SOLVERS`.
-    pub choice: usize,
-    /// Index into [`BUDGETS_S`].
-    pub budget: usize,
-    /// Stop when converged (else run the whole budget).
-    pub early_stop: bool,
-    /// What the worker is doing for us.
-    pub run: RunState,
-    /// The live readout.
-    pub readout: Readout,
-    /// The running job's instance and its newest best route, for live plans.
-    pub live: Live,
-}
-
-/// The results pane's state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ResultsPane {
-    /// The view shown.
-    pub view: ResultsView,
-    /// First line shown (timeline and legs).
-    pub scroll: usize,
-}
-
-/// A modal layer over the panes.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Overlay {
-    /// The key help.
-    Help {
-        /// First line shown.
-        scroll: usize,
-    },
-    /// An open form.
-    Form(Form),
-    /// The open / save-as dialog.
-    Picker(Picker),
-    /// "Unsaved changes" on quit.
-    ConfirmQuit,
-    /// A message box.
-    Message {
-        /// Its title.
-        title: String,
-        /// Its lines.
-        lines: Vec<String>,
-        /// First line shown.
-        scroll: usize,
-    },
-    /// "Restore unsaved edits?" at start, for a recovery file.
-    Recovery(Box<RecoveryOffer>),
-}
-
-impl Overlay {
-    /// A message box, scrolled to the top.
-    pub fn message(title: impl Into<String>, lines: Vec<String>) -> Overlay {
-        Overlay::Message {
-            title: title.into(),
-            lines,
-            scroll: 0,
-        }
-    }
-}
 
 /// The whole planner.
 pub struct App {

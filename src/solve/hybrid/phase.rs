@@ -248,13 +248,10 @@ impl<'p> Watchdog<'p> {
         };
         match *event {
             ProgressEvent::NewBest { elapsed_s, .. } => *at = elapsed_s,
-            ProgressEvent::Iteration { elapsed_s, .. } => {
-                if self
-                    .patience
-                    .exhausted(*at, elapsed_s - *at, self.least_s)
-                {
-                    self.stop.store(true, Ordering::Relaxed);
-                }
+            ProgressEvent::Iteration { elapsed_s, .. }
+                if self.patience.exhausted(*at, elapsed_s - *at, self.least_s) =>
+            {
+                self.stop.store(true, Ordering::Relaxed);
             }
             _ => {}
         }
