@@ -30,7 +30,8 @@ pub struct StopRule {
 
 /// The "stalled" rule of an early stop (docs/heuristics.md, "Stopping
 /// early"): stop when no new best was found for `max(min, factor × t)`,
-/// where t is how far into the run the best was found. With a time limit,
+/// where t is how far into the run (a hybrid's whole run, see
+/// [`Context::within`]) the best was found. With a time limit,
 /// t and the patience are wall seconds; without one, iterations (so a run
 /// stopped by iterations stays deterministic).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -156,7 +157,10 @@ pub struct Context<'a> {
     pub cancel: Arc<AtomicBool>,
     started: Instant,
     /// Seconds into the run of the last new best (for [`Patience`]).
-    best_at_s: Cell<f64>,
+    best_at_s: Cell<Option<f64>>,
+    /// Where this context starts within a longer run (a hybrid's phase):
+    /// seconds and iterations, for [`Patience`].
+    origin: (f64, u64, f64),
 }
 
 impl<'a> Context<'a> {
@@ -169,8 +173,18 @@ impl<'a> Context<'a> {
             progress,
             cancel: Arc::new(AtomicBool::new(false)),
             started: Instant::now(),
-            best_at_s: Cell::new(0.0),
+            best_at_s: Cell::new(None),
+            origin: (0.0, 0, 0.0),
         }
+    }
+
+    /// A context that is part of a longer run, starting `secs` seconds and
+    /// `iterations` iterations into it, whose best plan so far was found
+    /// `best_s` seconds into it: the patience's length counts on the run's
+    /// clock (the wait itself from this context's start or last best).
+    pub fn within(mut self, secs: f64, iterations: u64, best_s: f64) -> Context<'a> {
+        self.origin = (secs.max(0.0), iterations, best_s.clamp(0.0, secs.max(0.0)));
+        self
     }
 
     /// Replaces the cancel flag with a shared one.
@@ -198,7 +212,7 @@ impl<'a> Context<'a> {
 
     /// Notes that a new best was found now (the [`Tracker`] calls this).
     pub fn mark_best(&self) {
-        self.best_at_s.set(self.elapsed_s());
+        self.best_at_s.set(Some(self.elapsed_s()));
     }
 
     /// True when the solver should stop after `iteration` iterations, the
@@ -219,11 +233,17 @@ impl<'a> Context<'a> {
         let Some(p) = self.stop.early else {
             return false;
         };
+        let (t0, it0, run_best_s) = self.origin;
         if self.stop.time_limit.is_some() {
-            let found = self.best_at_s.get();
-            p.exhausted(found, self.elapsed_s() - found, p.min_s)
+            // The wait counts from this context's last best (or its start);
+            // its length grows with when the run found its best.
+            let (found, since) = match self.best_at_s.get() {
+                Some(t) => (t0 + t, t),
+                None => (run_best_s, 0.0),
+            };
+            p.exhausted(found, self.elapsed_s() - since, p.min_s)
         } else {
-            let found = iteration.saturating_sub(stale);
+            let found = it0 + iteration.saturating_sub(stale);
             p.exhausted(found as f64, stale as f64, p.min_iterations as f64)
         }
     }

@@ -373,7 +373,12 @@ fn run_phase(run: &mut phase::Run, method: Method, stop: StopRule, phase_no: u64
         Some(w) => (w, Arc::clone(&w.stop)),
         None => (&relay, Arc::clone(&run.ctx.cancel)),
     };
-    let mut ctx = Context::new(stop, seed, progress).with_cancel(cancel);
+    let mut ctx = Context::new(stop, seed, progress)
+        .with_cancel(cancel)
+        .within(run.ctx.elapsed_s(), run.iterations, run.best_at_s);
     let sol = solver.improve(inst, &mut ctx, start);
+    if let Some(t) = relay.improved_at() {
+        run.best_at_s = t;
+    }
     run.take(method.name(), sol)
 }

@@ -51,7 +51,6 @@ impl Tracker {
             found_at: 0,
             last_beat: None,
         };
-        ctx.mark_best();
         t.report(ctx, 0);
         t
     }

@@ -24,6 +24,8 @@ pub struct Run<'i, 'c, 'p> {
     pub optimal: bool,
     /// The best proven lower bound.
     pub bound: Option<f64>,
+    /// Seconds into the run at which the best plan was found.
+    pub best_at_s: f64,
     found_by: String,
     stats: Vec<(String, String)>,
     phase_started: f64,
@@ -55,6 +57,7 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
             iterations: 0,
             optimal: false,
             bound: None,
+            best_at_s: 0.0,
             found_by: found_by.into(),
             stats: Vec::new(),
             phase_started: 0.0,
@@ -133,6 +136,7 @@ pub struct Relay<'p> {
     t0: f64,
     it0: u64,
     best: Mutex<(bool, f64)>,
+    improved_at: Mutex<Option<f64>>,
 }
 
 impl<'p> Relay<'p> {
@@ -144,7 +148,13 @@ impl<'p> Relay<'p> {
             t0,
             it0,
             best: Mutex::new((best.feasible(), shown(best))),
+            improved_at: Mutex::new(None),
         }
+    }
+
+    /// Seconds into the run of the phase's last improvement, if any.
+    pub fn improved_at(&self) -> Option<f64> {
+        self.improved_at.lock().ok().and_then(|t| *t)
     }
 }
 
@@ -187,6 +197,9 @@ impl Progress for Relay<'_> {
                     Err(_) => false,
                 };
                 if new {
+                    if let Ok(mut t) = self.improved_at.lock() {
+                        *t = Some(self.t0 + elapsed_s);
+                    }
                     self.inner.report(ProgressEvent::NewBest {
                         iteration: self.it0 + iteration,
                         objective,
