@@ -97,6 +97,8 @@ pub enum Action {
     Enrich,
     /// Search the OSM index for the focused where-line of the event form.
     SearchPlace,
+    /// Export the plan as the plan JSON (what `evplan solve --json` prints).
+    ExportPlan,
     /// Move the selection up.
     Up,
     /// Move the selection down.
@@ -149,6 +151,8 @@ pub enum Action {
     BudgetUp,
     /// A shorter solver budget.
     BudgetDown,
+    /// Stop when converged, or run the whole budget.
+    ToggleEarlyStop,
     /// Show the next results view.
     NextView,
     /// Show the timeline view.
@@ -214,6 +218,9 @@ pub enum Action {
     Resize(u16, u16),
     /// A message from the solver worker.
     Worker(Box<Update>),
+    /// Time passed (the event loop's tick): a live plan held back by the
+    /// redraw limit is shown now.
+    Tick,
 }
 
 /// Name, footer label and help text of every bindable action, in help order.
@@ -240,6 +247,7 @@ pub const BINDABLE: &[(&str, Action, &str, &str)] = &[
     ("export_geojson", Action::ExportGeojson, "export map", "export the plan as GeoJSON (stops, stations, legs)"),
     ("enrich", Action::Enrich, "enrich", "find category candidates and nearby stations in the OSM index"),
     ("search_place", Action::SearchPlace, "search", "search the OSM index for the where-line's text"),
+    ("export_plan", Action::ExportPlan, "export plan", "export the plan as JSON (what evplan verify checks)"),
     ("up", Action::Up, "up", "move up"),
     ("down", Action::Down, "down", "move down"),
     ("page_up", Action::PageUp, "page up", "move a page up"),
@@ -266,6 +274,7 @@ pub const BINDABLE: &[(&str, Action, &str, &str)] = &[
     ("prev_solver", Action::PrevSolver, "solver", "choose the previous solver"),
     ("budget_up", Action::BudgetUp, "budget+", "a longer budget"),
     ("budget_down", Action::BudgetDown, "budget-", "a shorter budget"),
+    ("toggle_early_stop", Action::ToggleEarlyStop, "early stop", "stop when the plan has converged, or run the whole budget"),
     ("next_view", Action::NextView, "view", "show the next results view"),
     ("show_timeline", Action::ShowTimeline, "timeline", "show the day timelines"),
     ("show_legs", Action::ShowLegs, "legs", "show the list of legs"),

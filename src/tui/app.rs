@@ -10,130 +10,31 @@
 mod edit;
 mod files;
 mod interop;
+mod live;
 mod mouse;
 mod nav;
 mod osm;
+mod parts;
 mod plan;
 mod recover;
 
 use std::path::PathBuf;
 
-use chrono::NaiveDate;
-
 pub use files::{Picker, PickerPurpose, new_trip};
-pub use plan::{BUDGETS_S, Readout, RunState, solver_label};
+pub use live::{LIVE_EVERY, Live};
+pub use parts::{Options, Overlay, PrefsPane, ResultsPane, SolverPane, Status, TripPane};
+pub use plan::{BUDGETS_S, Readout, RunState};
 pub use recover::RecoveryOffer;
 
 use super::action::{Action, Pane, ResultsView};
 use super::dirs::Dirs;
-use super::forms::Form;
 use super::keymap::{Context, Keymap};
-use super::worker::{Solved, Worker};
+use super::worker::{Lookup, Solved, Worker};
 use crate::model::Trip;
 use crate::model::validate::{Issue, Severity, validate};
 
 /// How many trip versions undo keeps.
 const UNDO_DEPTH: usize = 100;
-
-/// Settings fixed for the app's lifetime.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Options {
-    /// Hide wall-clock timings (the headless replay, so screens compare as text).
-    pub mask_timings: bool,
-    /// The solver seed.
-    pub seed: u64,
-    /// Stop solvers by iterations instead of the time budget (deterministic).
-    pub iterations: Option<u64>,
-    /// "Today": the first day of a new trip.
-    pub today: NaiveDate,
-    /// Relative paths typed in the file dialogs resolve here (`None`: the working folder).
-    pub base_dir: Option<PathBuf>,
-    /// The local zone calendar times are converted to on import.
-    pub tz: chrono_tz::Tz,
-}
-
-/// A line in the top bar.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Status {
-    /// The text.
-    pub text: String,
-    /// Shown as an error.
-    pub error: bool,
-}
-
-/// The trip pane's state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct TripPane {
-    /// The selected event (file order).
-    pub selected: usize,
-}
-
-/// The preferences pane's state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct PrefsPane {
-    /// The selected slider (0 distance, 1 time, 2 charge).
-    pub selected: usize,
-}
-
-/// The solver pane's state.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SolverPane {
-    /// Index into `solve::SOLVER_NAMES`.
-    pub choice: usize,
-    /// Index into [`BUDGETS_S`].
-    pub budget: usize,
-    /// What the worker is doing for us.
-    pub run: RunState,
-    /// The live readout.
-    pub readout: Readout,
-}
-
-/// The results pane's state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ResultsPane {
-    /// The view shown.
-    pub view: ResultsView,
-    /// First line shown (timeline and legs).
-    pub scroll: usize,
-}
-
-/// A modal layer over the panes.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Overlay {
-    /// The key help.
-    Help {
-        /// First line shown.
-        scroll: usize,
-    },
-    /// An open form.
-    Form(Form),
-    /// The open / save-as dialog.
-    Picker(Picker),
-    /// "Unsaved changes" on quit.
-    ConfirmQuit,
-    /// A message box.
-    Message {
-        /// Its title.
-        title: String,
-        /// Its lines.
-        lines: Vec<String>,
-        /// First line shown.
-        scroll: usize,
-    },
-    /// "Restore unsaved edits?" at start, for a recovery file.
-    Recovery(Box<RecoveryOffer>),
-}
-
-impl Overlay {
-    /// A message box, scrolled to the top.
-    pub fn message(title: impl Into<String>, lines: Vec<String>) -> Overlay {
-        Overlay::Message {
-            title: title.into(),
-            lines,
-            scroll: 0,
-        }
-    }
-}
 
 /// The whole planner.
 pub struct App {
@@ -188,10 +89,15 @@ pub struct App {
 impl App {
     /// A planner on a new trip. A worker that cannot start is reported in the status line.
     pub fn new(opts: Options, keymap: Keymap, dirs: Option<Dirs>) -> App {
+        App::with_solvers(opts, keymap, dirs, crate::solve::registry::by_name)
+    }
+
+    /// A planner whose worker finds its solvers with `lookup` (tests inject some).
+    pub fn with_solvers(opts: Options, keymap: Keymap, dirs: Option<Dirs>, lookup: Lookup) -> App {
         let trip = new_trip(opts.today);
         let recent = dirs.as_ref().map(Dirs::load_recent).unwrap_or_default();
         let recovery = recover::Recovery::new(dirs.as_ref());
-        let (worker, status) = match Worker::spawn() {
+        let (worker, status) = match Worker::spawn_with(lookup) {
             Ok(w) => (Some(w), None),
             Err(e) => (
                 None,
@@ -213,8 +119,10 @@ impl App {
             solver: SolverPane {
                 choice: plan::default_solver(),
                 budget: plan::DEFAULT_BUDGET,
+                early_stop: true,
                 run: RunState::Idle,
                 readout: Readout::default(),
+                live: Live::default(),
             },
             results: ResultsPane {
                 view: ResultsView::Timeline,
@@ -278,7 +186,10 @@ impl App {
     /// Applies one action: the only place where state changes. After an
     /// action that may have changed the trip, the recovery file follows it.
     pub fn update(&mut self, action: Action) {
-        let may_edit = !matches!(action, Action::Worker(_) | Action::Resize(..));
+        let may_edit = !matches!(
+            action,
+            Action::Worker(_) | Action::Resize(..) | Action::Tick
+        );
         self.apply(action);
         if may_edit {
             self.sync_recovery();
@@ -288,6 +199,7 @@ impl App {
     fn apply(&mut self, action: Action) {
         match action {
             Action::Worker(u) => return self.on_worker(*u),
+            Action::Tick => return self.flush_live(false),
             Action::Resize(w, h) => {
                 self.size = (w, h);
                 return;
@@ -340,6 +252,7 @@ impl App {
             Action::ExportIcs => self.start_export(PickerPurpose::ExportIcs),
             Action::ExportGeojson => self.start_export(PickerPurpose::ExportGeojson),
             Action::Enrich => self.enrich(),
+            Action::ExportPlan => self.start_export(PickerPurpose::ExportPlan),
             _ => return false,
         }
         true

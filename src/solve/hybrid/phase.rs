@@ -1,12 +1,12 @@
 //! The hybrid's bookkeeping: the best plan across phases, the statistics,
 //! and the [`Relay`] that forwards a phase's progress on the hybrid's clock.
 
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 use crate::eval::{Cost, Stop};
 use crate::instance::Instance;
-use crate::solve::moves::{better, shown};
-use crate::solve::{Context, Progress, ProgressEvent, Solution};
+use crate::solve::{Context, Patience, Progress, ProgressEvent, Solution, better, shown};
 
 /// The state of a hybrid run.
 pub struct Run<'i, 'c, 'p> {
@@ -24,24 +24,30 @@ pub struct Run<'i, 'c, 'p> {
     pub optimal: bool,
     /// The best proven lower bound.
     pub bound: Option<f64>,
+    /// Seconds into the run at which the best plan was found.
+    pub best_at_s: f64,
     found_by: String,
     stats: Vec<(String, String)>,
     phase_started: f64,
 }
 
 impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
-    /// Starts from a plan (BFD) and reports it.
+    /// Starts from a plan (BFD, or the start it was given: `found_by`)
+    /// and reports it.
     pub fn new(
         inst: &'i Instance,
         ctx: &'c mut Context<'p>,
         best: Vec<Stop>,
         cost: Cost,
+        found_by: &str,
     ) -> Run<'i, 'c, 'p> {
+        ctx.mark_best();
         ctx.progress.report(ProgressEvent::NewBest {
             iteration: 0,
             objective: shown(&cost),
             feasible: cost.feasible(),
             elapsed_s: ctx.elapsed_s(),
+            route: Some(best.clone()),
         });
         Run {
             inst,
@@ -51,7 +57,8 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
             iterations: 0,
             optimal: false,
             bound: None,
-            found_by: "bfd".into(),
+            best_at_s: 0.0,
+            found_by: found_by.into(),
             stats: Vec::new(),
             phase_started: 0.0,
         }
@@ -65,8 +72,17 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
         });
     }
 
-    /// Takes a phase's result: its plan when better, its bound, its statistics.
-    pub fn take(&mut self, name: &str, sol: Solution) {
+    /// True when a proven bound is within `gap` (relative) of the best plan.
+    pub fn gap_within(&self, gap: f64) -> bool {
+        self.cost.feasible()
+            && self.bound.is_some_and(|b| {
+                self.cost.objective - b <= gap * self.cost.objective.abs().max(1e-9)
+            })
+    }
+
+    /// Takes a phase's result: its plan when better, its bound, its
+    /// statistics; true when the plan was better.
+    pub fn take(&mut self, name: &str, sol: Solution) -> bool {
         self.iterations += sol.iterations;
         let improved = better(&sol.cost, &self.cost);
         if improved {
@@ -94,6 +110,7 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
         for (k, v) in sol.stats {
             self.stats.push((format!("{name} {k}"), v));
         }
+        improved
     }
 
     /// The hybrid's solution; reports `Finished`.
@@ -119,6 +136,7 @@ pub struct Relay<'p> {
     t0: f64,
     it0: u64,
     best: Mutex<(bool, f64)>,
+    improved_at: Mutex<Option<f64>>,
 }
 
 impl<'p> Relay<'p> {
@@ -130,7 +148,13 @@ impl<'p> Relay<'p> {
             t0,
             it0,
             best: Mutex::new((best.feasible(), shown(best))),
+            improved_at: Mutex::new(None),
         }
+    }
+
+    /// Seconds into the run of the phase's last improvement, if any.
+    pub fn improved_at(&self) -> Option<f64> {
+        self.improved_at.lock().ok().and_then(|t| *t)
     }
 }
 
@@ -159,6 +183,7 @@ impl Progress for Relay<'_> {
                 objective,
                 feasible,
                 elapsed_s,
+                route,
             } => {
                 let new = match self.best.lock() {
                     Ok(mut b) => {
@@ -172,11 +197,15 @@ impl Progress for Relay<'_> {
                     Err(_) => false,
                 };
                 if new {
+                    if let Ok(mut t) = self.improved_at.lock() {
+                        *t = Some(self.t0 + elapsed_s);
+                    }
                     self.inner.report(ProgressEvent::NewBest {
                         iteration: self.it0 + iteration,
                         objective,
                         feasible,
                         elapsed_s: self.t0 + elapsed_s,
+                        route,
                     });
                 }
             }
@@ -187,5 +216,64 @@ impl Progress for Relay<'_> {
                 });
             }
         }
+    }
+}
+
+/// The early stop of the MIP phase (time-limited runs): forwards HiGHS's
+/// progress and sets the phase's own cancel flag when the outer run is
+/// cancelled or when the MIP's incumbent has not improved for the
+/// [`Patience`] — at least as long as the run had taken when the MIP
+/// started, and as long again as its last improvement took.
+pub struct Watchdog<'p> {
+    inner: &'p dyn Progress,
+    outer: Arc<AtomicBool>,
+    /// The flag the MIP obeys.
+    pub stop: Arc<AtomicBool>,
+    patience: Patience,
+    least_s: f64,
+    best_at_s: Mutex<f64>,
+}
+
+impl<'p> Watchdog<'p> {
+    /// A watchdog for a MIP phase that starts `run_s` seconds into the run.
+    pub fn new(
+        inner: &'p dyn Progress,
+        outer: Arc<AtomicBool>,
+        patience: Patience,
+        run_s: f64,
+    ) -> Watchdog<'p> {
+        Watchdog {
+            inner,
+            outer,
+            stop: Arc::new(AtomicBool::new(false)),
+            patience,
+            least_s: patience.min_s.max(run_s),
+            best_at_s: Mutex::new(0.0),
+        }
+    }
+
+    fn check(&self, event: &ProgressEvent) {
+        if self.outer.load(Ordering::Relaxed) {
+            self.stop.store(true, Ordering::Relaxed);
+        }
+        let Ok(mut at) = self.best_at_s.lock() else {
+            return;
+        };
+        match *event {
+            ProgressEvent::NewBest { elapsed_s, .. } => *at = elapsed_s,
+            ProgressEvent::Iteration { elapsed_s, .. }
+                if self.patience.exhausted(*at, elapsed_s - *at, self.least_s) =>
+            {
+                self.stop.store(true, Ordering::Relaxed);
+            }
+            _ => {}
+        }
+    }
+}
+
+impl Progress for Watchdog<'_> {
+    fn report(&self, event: ProgressEvent) {
+        self.check(&event);
+        self.inner.report(event);
     }
 }
