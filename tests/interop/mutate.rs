@@ -164,13 +164,17 @@ fn mutated_calendars_neither_panic_nor_hang() {
     run(150, 18);
 }
 
-/// The long run: `EVPLAN_MUTATIONS` inputs (default 20,000).
+/// The long run: `EVPLAN_MUTATIONS` inputs (default 20,000) from seed
+/// `EVPLAN_MUTATION_SEED` (default 1818).
 #[test]
 #[ignore]
 fn many_mutated_calendars_neither_panic_nor_hang() {
-    let n = std::env::var("EVPLAN_MUTATIONS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(20_000);
-    run(n, 1818);
+    let var = |name: &str, default: u64| {
+        std::env::var(name)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default)
+    };
+    let n = usize::try_from(var("EVPLAN_MUTATIONS", 20_000)).unwrap_or(20_000);
+    run(n, var("EVPLAN_MUTATION_SEED", 1818));
 }
