@@ -105,7 +105,7 @@ fn count(text: &str) -> Option<u32> {
 /// else `maxpower`. Sockets of the same power (to 0.1 kW) form one class. A
 /// site of one class has `capacity` points if given, else the socket counts'
 /// sum; several classes each have their own socket counts. Sockets without a
-/// readable power are dropped when other sockets have one.
+/// readable power (or under 0.05 kW) are dropped when other sockets have one.
 pub fn classes<'a>(
     tags: impl Iterator<Item = (&'a str, &'a str)> + Clone,
 ) -> Result<Vec<Class>, Skip> {
@@ -139,6 +139,9 @@ pub fn classes<'a>(
     for (kind, n, power) in ordered {
         let Some(power) = power else { continue };
         let power = (power * 10.0).round() / 10.0;
+        if power <= 0.0 {
+            continue; // below 0.05 kW: no charging power for a car
+        }
         let plug = plug_name(kind);
         match out.iter_mut().find(|c| c.power_kw == power) {
             Some(c) => {

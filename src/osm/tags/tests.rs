@@ -108,6 +108,11 @@ fn sites_without_plugs_power_or_cars_are_skipped() {
         classes_of(&[("socket:type2", "no"), ("maxpower", "22")]),
         Err(Skip::NoSockets)
     );
+    // Found by the fuzzer: 23 W rounds to 0.0 kW, which is no power.
+    assert_eq!(
+        classes_of(&[("socket:schuko", "1"), ("socket:schuko:output", "23 W")]),
+        Err(Skip::NoPower)
+    );
     let bike = [
         ("motorcar", "no"),
         ("socket:schuko", "1"),
