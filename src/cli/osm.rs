@@ -160,7 +160,7 @@ fn open_index(arg: Option<&Path>) -> Result<Index, i32> {
 
 /// Runs `evplan enrich`.
 pub fn enrich(args: &EnrichArgs) -> i32 {
-    let trip = match io::load_allowing(&args.trip, &["E041"]) {
+    let trip = match io::load_allowing(&args.trip, &["E045"]) {
         Ok(loaded) => loaded.trip,
         Err(e) => {
             eprintln!("error: {e}");

@@ -38,7 +38,7 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
 
 /// Reads and checks the trip file at `path`, with the semantic errors of the
 /// `allowed` codes let through (`evplan enrich` reads trips with unresolved
-/// categories, E041, this way).
+/// categories, E045, this way).
 pub fn load_allowing(path: &Path, allowed: &[&str]) -> Result<Loaded, LoadError> {
     let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
         path: path.to_path_buf(),

@@ -42,8 +42,8 @@
 //! | E038 | a station with no charging points |
 //! | E039 | a date-time more than [`MAX_TRIP_DAYS`] days after the start, or a longer duration |
 //! | E040 | more than [`MAX_EVENTS`] events or [`MAX_LOCATIONS`] locations |
-//! | E041 | a category event not resolved into candidates yet (run `evplan enrich`) |
-//! | E042 | a category the OSM index does not know (reported by `evplan enrich`) |
+//! | E045 | a category event not resolved into candidates yet (run `evplan enrich`) |
+//! | E046 | a category the OSM index does not know (reported by `evplan enrich`) |
 //! | W001 | weights do not sum to 1 (they are scaled to sum 1) |
 //! | W002 | detour below 1 (roads shorter than the great circle) |
 //! | W003 | the range at the start is below the reserve |

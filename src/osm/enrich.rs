@@ -42,7 +42,7 @@ pub struct Summary {
 #[derive(Debug, thiserror::Error)]
 pub enum EnrichError {
     /// The event names a category the index does not have.
-    #[error("event \"{event}\": unknown category \"{category}\" (E042); the index knows: {known}")]
+    #[error("event \"{event}\": unknown category \"{category}\" (E046); the index knows: {known}")]
     UnknownCategory {
         /// The event id.
         event: String,

@@ -60,7 +60,7 @@ fn check_and_solve_say_to_run_enrich() {
         let o = evplan(&[cmd, trip.to_str().expect("utf-8")]);
         let (_, err) = text(&o);
         assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
-        assert!(err.contains("E041"), "{cmd}: {err}");
+        assert!(err.contains("E045"), "{cmd}: {err}");
         assert!(err.contains("evplan enrich"), "{cmd}: {err}");
         assert!(err.contains("errands.toml:"), "{cmd}: {err}");
     }
@@ -278,7 +278,7 @@ fn category_fields_are_checked_with_file_and_line() {
 
 #[test]
 fn a_category_trip_reads_back_to_itself() {
-    let loaded = evplan::io::load_allowing(&data("errands.toml"), &["E041"]).expect("loads");
+    let loaded = evplan::io::load_allowing(&data("errands.toml"), &["E045"]).expect("loads");
     let text = evplan::io::to_toml(&loaded.trip);
     assert!(
         text.contains(
@@ -286,7 +286,7 @@ fn a_category_trip_reads_back_to_itself() {
         ),
         "{text}"
     );
-    let again = evplan::io::parse_allowing(&text, "again", &["E041"]).expect("parse");
+    let again = evplan::io::parse_allowing(&text, "again", &["E045"]).expect("parse");
     assert_eq!(again.trip, loaded.trip);
 }
 

@@ -1,7 +1,7 @@
 //! Category events (`category` + `near`, resolved by `evplan enrich`): an
-//! unresolved one stops planning (E041); `near` must be a place (E023),
+//! unresolved one stops planning (E045); `near` must be a place (E023),
 //! `radius_m` and `max_candidates` positive (E011). Whether the category
-//! exists is checked by `evplan enrich` against the index's table (E042).
+//! exists is checked by `evplan enrich` against the index's table (E046).
 
 use super::{Found, num};
 use crate::model::{Location, Trip};
@@ -14,7 +14,7 @@ pub(super) fn check(trip: &Trip, found: &mut Found) {
         let at = |f: &str| format!("event[{i}].{f}");
         found.error(
             &at("category"),
-            "E041",
+            "E045",
             format!(
                 "event \"{}\" has category \"{}\" but no candidates yet",
                 e.id, q.category

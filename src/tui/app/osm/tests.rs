@@ -22,7 +22,7 @@ fn app(dir: &Path) -> App {
         Keymap::default(),
         Some(Dirs::single(dir.to_path_buf())),
     );
-    let trip = crate::io::parse_allowing(ERRANDS, "errands.toml", &["E041"]).expect("trip");
+    let trip = crate::io::parse_allowing(ERRANDS, "errands.toml", &["E045"]).expect("trip");
     a.trip = trip.trip;
     a.revalidate();
     a
@@ -46,7 +46,7 @@ fn the_enrich_key_resolves_the_trip_and_undo_brings_it_back() {
     let dir = tempfile::tempdir().expect("tempdir");
     let mut a = app(dir.path());
     let before = a.trip.clone();
-    assert!(a.issues.iter().any(|i| i.code == "E041"));
+    assert!(a.issues.iter().any(|i| i.code == "E045"));
     a.update(Action::Enrich);
     let lines = close_message(&mut a);
     assert_eq!(lines[0], "groceries: 3 candidate(s)");
@@ -126,7 +126,7 @@ fn a_category_where_line_round_trips_through_the_form() {
         form.value("where.0"),
         "category supermarket near home max 3"
     );
-    // Enter twice: the E041 error is shown, the second Enter keeps the edit.
+    // Enter twice: the E045 error is shown, the second Enter keeps the edit.
     a.update(Action::Submit);
     a.update(Action::Submit);
     assert!(a.overlay.is_none(), "{:?}", a.overlay);
