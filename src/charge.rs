@@ -2,7 +2,11 @@
 //! walking distance, which one is selected and which two are backups, the
 //! walking time and the rate at which range is gained.
 
-use crate::model::{Coord, Place, Preferences, Station, Vehicle};
+mod curve;
+
+pub use curve::Profile;
+
+use crate::model::{Coord, Place, Preferences, Station, Tariff, Vehicle};
 use crate::travel::haversine_km;
 
 /// Above this power a station is DC (capped by `max_dc_kw`), else AC.
@@ -24,6 +28,31 @@ pub struct ChargeSite {
     pub rate_km_per_s: f64,
     /// Backup station ids, best first.
     pub backups: Vec<String>,
+    /// The charging curve's profile there; `None`: flat at `rate_km_per_s`.
+    pub profile: Option<Profile>,
+    /// What charging there costs.
+    pub tariff: Tariff,
+}
+
+/// The profile of a charger of `power_kw` for this car: `None` when its
+/// curve (DC above 22 kW, AC otherwise) is absent or never below the
+/// charger's effective power, so that charging is flat at that power.
+pub fn profile(vehicle: &Vehicle, power_kw: f64) -> Option<Profile> {
+    let curve = if power_kw <= AC_LIMIT_KW {
+        vehicle.curves.ac.as_deref()
+    } else {
+        vehicle.curves.dc.as_deref()
+    }?;
+    let cap = effective_kw(vehicle, power_kw);
+    if curve.iter().all(|p| p.kw >= cap) {
+        return None;
+    }
+    Some(Profile::new(
+        curve,
+        cap,
+        vehicle.max_range_km,
+        vehicle.consumption_kwh_per_100km,
+    ))
 }
 
 /// True when the car has this plug (case-insensitive).
@@ -126,6 +155,8 @@ pub fn select(
                 .take(BACKUPS)
                 .map(|s| s.station.id.clone())
                 .collect(),
+            profile: profile(vehicle, c.power_kw),
+            tariff: c.tariff,
         });
     }
     let best = public.first()?;
@@ -140,6 +171,8 @@ pub fn select(
             .take(BACKUPS)
             .map(|s| s.station.id.clone())
             .collect(),
+        profile: profile(vehicle, best.station.power_kw),
+        tariff: best.station.tariff,
     })
 }
 
@@ -158,6 +191,8 @@ mod tests {
             max_ac_kw: 11.0,
             plugs: vec!["CCS".into(), "Type2".into()],
             consumption_factor: 1.0,
+            curves: Default::default(),
+            preset: None,
         }
     }
 
@@ -169,6 +204,7 @@ mod tests {
             power_kw,
             plugs: vec![plug.into()],
             points,
+            tariff: Tariff::default(),
         }
     }
 
@@ -230,6 +266,7 @@ mod tests {
             charger: Some(Charger {
                 power_kw: 11.0,
                 plug: "type2".into(),
+                tariff: Tariff::default(),
             }),
         };
         let stations = vec![station("dc", 49.001, 150.0, "CCS", 4)];

@@ -10,7 +10,7 @@ mod bounds;
 use chrono::NaiveDateTime;
 use thiserror::Error;
 
-use crate::charge::{self, ChargeSite};
+use crate::charge::{self, ChargeSite, Profile};
 use crate::model::{Coord, EventKind, Location, Site, Travel, Trip};
 use crate::travel::{DEFAULT_DETOUR, Matrix};
 
@@ -126,8 +126,13 @@ pub struct Instance {
     pub locs: Vec<Loc>,
     /// Walk seconds per location (0 where there is no charger).
     pub walk_s: Vec<Secs>,
-    /// Charging rate per location, km per second (0 where there is no charger).
+    /// Charging rate per location, km per second (0 where there is no charger);
+    /// with a curve, the charger's power before the curve (an upper bound).
     pub rate: Vec<f64>,
+    /// The charging curve per location; `None`: flat at `rate`.
+    pub profile: Vec<Option<Profile>>,
+    /// Some location has a profile (set by [`compile`] with `profile`).
+    pub has_curves: bool,
     /// Road km and driving seconds between locations.
     pub matrix: Matrix,
     /// Events in the file's order.
@@ -178,6 +183,33 @@ impl Instance {
     /// True when location `l` has a charger.
     pub fn can_charge(&self, l: usize) -> bool {
         self.rate[l] > 0.0
+    }
+
+    /// Range gained at location `l` from range `k` over `secs` plugged
+    /// seconds, up to a full battery (docs/model.md, "Charging").
+    #[inline(always)]
+    pub fn gain(&self, l: usize, k: f64, secs: Secs) -> f64 {
+        match &self.profile[l] {
+            None => (self.kmax - k).min(self.rate[l] * secs as f64).max(0.0),
+            Some(p) => p.gain(k, secs as f64).min(self.kmax - k).max(0.0),
+        }
+    }
+
+    /// What `eval::Summary` takes as a stop's gain: rate × plugged time
+    /// (the cap at a full battery is the summary's) when charging is flat,
+    /// the curve's gain from `k` otherwise (then the summary is an estimate).
+    #[inline]
+    pub fn potential_gain(&self, l: usize, k: f64, secs: Secs) -> f64 {
+        match &self.profile[l] {
+            None => self.rate[l] * secs as f64,
+            Some(p) => p.gain(k.max(self.kmin), secs as f64),
+        }
+    }
+
+    /// True when some charger charges along a curve (not at a flat rate).
+    #[inline]
+    pub fn curved(&self) -> bool {
+        self.has_curves
     }
 }
 
@@ -354,6 +386,11 @@ pub fn compile(trip: &Trip) -> Result<Instance, CompileError> {
         .iter()
         .map(|l| l.charge.as_ref().map_or(0.0, |c| c.rate_km_per_s))
         .collect();
+    let profile: Vec<Option<Profile>> = locs
+        .iter()
+        .map(|l| l.charge.as_ref().and_then(|c| c.profile.clone()))
+        .collect();
+    let has_curves = profile.iter().any(Option::is_some);
 
     let (wd, wt, wc) = trip.preferences.normalised_weights();
     let v = &trip.vehicle;
@@ -363,6 +400,8 @@ pub fn compile(trip: &Trip) -> Result<Instance, CompileError> {
         locs,
         walk_s,
         rate,
+        profile,
+        has_curves,
         matrix,
         events,
         windows,

@@ -16,3 +16,4 @@ pub use trip::{
     Charger, Coord, End, FORMAT, Place, Preferences, Start, Station, Travel, TravelMatrix, Trip,
     Vehicle,
 };
+pub use trip::{CurvePoint, Curves, Tariff};

@@ -38,6 +38,7 @@
 
 mod charging;
 mod clock;
+mod curve;
 mod geo;
 mod objective;
 mod schedule;

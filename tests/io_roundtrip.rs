@@ -33,8 +33,8 @@ fn every_good_file_round_trips() {
 
 use chrono::{NaiveDate, NaiveDateTime, TimeDelta};
 use evplan::model::{
-    Candidate, Charger, Coord, End, Event, EventKind, Location, Place, Preferences, Site, Start,
-    Station, Travel, TravelMatrix, Trip, Vehicle,
+    Candidate, Charger, Coord, CurvePoint, Curves, End, Event, EventKind, Location, Place,
+    Preferences, Site, Start, Station, Tariff, Travel, TravelMatrix, Trip, Vehicle,
 };
 use proptest::prelude::*;
 
@@ -54,6 +54,10 @@ fn every_field() -> Trip {
             lon: 12.101_6,
         },
         charger: Some(Charger {
+            tariff: Tariff {
+                price_per_kwh: Some(0.31),
+                session_fee: None,
+            },
             power_kw: 11.0,
             plug: "Type2".into(),
         }),
@@ -143,6 +147,33 @@ fn every_field() -> Trip {
             max_ac_kw: 7.4,
             plugs: vec!["CCS".into(), "Type2".into()],
             consumption_factor: 1.15,
+            curves: Curves {
+                dc: Some(vec![
+                    CurvePoint {
+                        soc_pct: 0.0,
+                        kw: 80.5,
+                    },
+                    CurvePoint {
+                        soc_pct: 55.25,
+                        kw: 100.0,
+                    },
+                    CurvePoint {
+                        soc_pct: 100.0,
+                        kw: 12.0,
+                    },
+                ]),
+                ac: Some(vec![
+                    CurvePoint {
+                        soc_pct: 0.0,
+                        kw: 7.4,
+                    },
+                    CurvePoint {
+                        soc_pct: 100.0,
+                        kw: 3.0,
+                    },
+                ]),
+            },
+            preset: None,
         },
         preferences: Preferences {
             distance: 0.1,
@@ -152,6 +183,7 @@ fn every_field() -> Trip {
             walk_speed_kmh: 4.2,
             max_walk_m: 750.0,
             backup_buffer_m: 0.0,
+            cost: 0.25,
         },
         places: vec![home, hotel],
         start: Start {
@@ -165,6 +197,10 @@ fn every_field() -> Trip {
         events: vec![fixed, typed, night, open, long],
         stations: vec![
             Station {
+                tariff: Tariff {
+                    price_per_kwh: Some(0.59),
+                    session_fee: Some(1.5),
+                },
                 id: "st-dom".into(),
                 name: "Dom car park".into(),
                 coord: Coord {
@@ -176,6 +212,7 @@ fn every_field() -> Trip {
                 points: 4,
             },
             Station {
+                tariff: Default::default(),
                 id: "st-1".into(),
                 name: "st-1".into(),
                 coord: Coord {

@@ -47,6 +47,7 @@ fn tiny(seed: u64) -> Trip {
     let days = seps as i64 + 1;
     let scale = if seed % 3 == 0 { 0.35 } else { 0.05 };
     let home_charger = rng.random_bool(0.5).then(|| Charger {
+        tariff: Default::default(),
         power_kw: 11.0,
         plug: "Type2".into(),
     });
@@ -149,6 +150,7 @@ fn tiny(seed: u64) -> Trip {
             };
             let plugs = vec![if power_kw > 22.0 { "CCS" } else { "Type2" }.to_string()];
             stations.push(Station {
+                tariff: Default::default(),
                 id: format!("st{i}"),
                 name: format!("St {i}"),
                 coord: at,
@@ -204,6 +206,8 @@ fn tiny(seed: u64) -> Trip {
             max_ac_kw: 11.0,
             plugs: vec!["CCS".into(), "Type2".into()],
             consumption_factor: if seed % 5 == 0 { 1.2 } else { 1.0 },
+            curves: Default::default(),
+            preset: None,
         },
         preferences: Preferences {
             distance: wd,

@@ -269,6 +269,8 @@ impl Tsptw {
                 max_ac_kw: 11.0,
                 plugs: vec!["CCS".to_string()],
                 consumption_factor: 1.0,
+                curves: Default::default(),
+                preset: None,
             },
             preferences: Preferences {
                 distance: 1.0,

@@ -39,10 +39,7 @@ impl From<&Visit> for Seen {
 fn estimate(inst: &Instance, s: &Stop, v: Seen) -> (f64, f64) {
     let l = s.loc as usize;
     let walk = inst.walk_s[l];
-    let plugged = (v.stay_s + 2 * walk) as f64;
-    let gain = (inst.kmax - v.range_km.max(inst.kmin))
-        .min(inst.rate[l] * plugged)
-        .max(0.0);
+    let gain = inst.gain(l, v.range_km.max(inst.kmin), v.stay_s + 2 * walk);
     (gain, (2 * walk + 60) as f64)
 }
 
@@ -90,56 +87,130 @@ pub(crate) fn extra_ranking(
     ranked.into_iter().map(|r| r.0).collect()
 }
 
-/// Sets the charge flags of `route` by the greedy rule and returns its cost.
-/// `scratch` is reused between calls to avoid allocation.
-pub fn plan_charging(inst: &Instance, route: &mut [Stop], scratch: &mut Vec<Visit>) -> Cost {
+/// What the greedy planner needs to judge charge flags on one route: the
+/// plain evaluator here, BFD's incremental cache in `solve::bfd::fast`.
+/// The rules themselves live once, in [`greedy`].
+pub(crate) trait Judge {
+    /// Evaluates `route` as it is (all flags off) and remembers its schedule.
+    fn start(&mut self, inst: &Instance, route: &[Stop]) -> Cost;
+    /// The schedule of stop `j` of the route last accepted.
+    fn seen(&self, j: usize) -> Seen;
+    /// The first stop at or after `from` that arrives short of the reserve
+    /// (`route.len()` when none).
+    fn first_short(&self, from: usize, n: usize) -> usize;
+    /// The cost of `route` (whose flag at `j` was just flipped); `other`
+    /// is the cost it is compared with (a judge may confirm close calls).
+    fn judge(&mut self, inst: &Instance, route: &[Stop], j: usize, other: f64) -> Cost;
+    /// The exact cost of `route`.
+    fn exact(&mut self, inst: &Instance, route: &[Stop]) -> Cost {
+        evaluate(inst, route)
+    }
+    /// Keeps the flip at `j` (of cost `cost`); `fresh` asks for the
+    /// schedule to be updated too (step 1 reads it again).
+    fn accept(
+        &mut self,
+        inst: &Instance,
+        route: &[Stop],
+        j: usize,
+        cost: Cost,
+        fresh: bool,
+    ) -> Cost;
+}
+
+/// The greedy rule of the module docs on top of any [`Judge`].
+pub(crate) fn greedy<J: Judge>(inst: &Instance, route: &mut [Stop], judge: &mut J) -> Cost {
     for s in route.iter_mut() {
         s.charge = false;
     }
-    let mut cost = simulate(inst, route, scratch);
-    let mut tried = vec![false; route.len()];
+    let n = route.len();
+    let mut cost = judge.start(inst, route);
+    let mut tried = vec![false; n];
+    // A flag set at j changes nothing before j, and j is before the first
+    // shortfall: the search for the next one starts at j.
+    let mut scan_from = 0;
 
     while cost.short_km > KM_EPS {
-        let first_short = scratch
-            .iter()
-            .position(|v| v.short_km > KM_EPS)
-            .unwrap_or(route.len());
-        let Some(j) = best_before(inst, route, &tried, first_short, |j| (&scratch[j]).into())
-        else {
+        let upto = judge.first_short(scan_from, n).min(n);
+        let Some(j) = best_before(inst, route, &tried, upto, |j| judge.seen(j)) else {
             break;
         };
         tried[j] = true;
         route[j].charge = true;
-        let next = evaluate(inst, route);
+        let mut next = judge.judge(inst, route, j, cost.penalised());
+        // The shortfall test is confirmed exactly when it is close.
+        if (next.short_km - (cost.short_km - KM_EPS)).abs() <= 1e-6 {
+            next = judge.exact(inst, route);
+        }
         if next.short_km < cost.short_km - KM_EPS && next.penalised() < cost.penalised() {
-            cost = simulate(inst, route, scratch);
+            cost = judge.accept(inst, route, j, next, true);
+            scan_from = j;
         } else {
             route[j].charge = false;
         }
     }
 
     if inst.weights.charge > 0.0 {
-        for j in extra_ranking(inst, route, |j| (&scratch[j]).into()) {
+        for j in extra_ranking(inst, route, |j| judge.seen(j)) {
             route[j].charge = true;
-            let next = evaluate(inst, route);
+            let next = judge.judge(inst, route, j, cost.penalised() - 1e-12);
             if next.penalised() < cost.penalised() - 1e-12 {
-                cost = next;
+                cost = judge.accept(inst, route, j, next, false);
             } else {
                 route[j].charge = false;
             }
         }
     }
 
-    for j in 0..route.len() {
+    for j in 0..n {
         if route[j].charge {
             route[j].charge = false;
-            let next = evaluate(inst, route);
+            let next = judge.judge(inst, route, j, cost.penalised());
             if next.penalised() <= cost.penalised() {
-                cost = next;
+                cost = judge.accept(inst, route, j, next, false);
             } else {
                 route[j].charge = true;
             }
         }
     }
     cost
+}
+
+/// The plain judge: every flag by a full evaluation.
+struct Plain<'a> {
+    scratch: &'a mut Vec<Visit>,
+}
+
+impl Judge for Plain<'_> {
+    fn start(&mut self, inst: &Instance, route: &[Stop]) -> Cost {
+        simulate(inst, route, self.scratch)
+    }
+
+    fn seen(&self, j: usize) -> Seen {
+        (&self.scratch[j]).into()
+    }
+
+    fn first_short(&self, from: usize, n: usize) -> usize {
+        from + self.scratch[from..n.min(self.scratch.len())]
+            .iter()
+            .position(|v| v.short_km > KM_EPS)
+            .unwrap_or(n - from)
+    }
+
+    fn judge(&mut self, inst: &Instance, route: &[Stop], _: usize, _: f64) -> Cost {
+        evaluate(inst, route)
+    }
+
+    fn accept(&mut self, inst: &Instance, route: &[Stop], _: usize, c: Cost, fresh: bool) -> Cost {
+        if fresh {
+            simulate(inst, route, self.scratch)
+        } else {
+            c
+        }
+    }
+}
+
+/// Sets the charge flags of `route` by the greedy rule and returns its cost.
+/// `scratch` is reused between calls to avoid allocation.
+pub fn plan_charging(inst: &Instance, route: &mut [Stop], scratch: &mut Vec<Visit>) -> Cost {
+    greedy(inst, route, &mut Plain { scratch })
 }

@@ -138,7 +138,7 @@ impl Pass {
             (b + w.dur, b + w.dur + walk)
         };
         let gain = if charging {
-            (inst.kmax - self.k).min(rate * (g - a) as f64).max(0.0)
+            inst.gain(loc, self.k, g - a)
         } else {
             0.0
         };

@@ -60,6 +60,8 @@ fn trip(events: Vec<Event>) -> Trip {
             max_ac_kw: 11.0,
             plugs: vec!["CCS".into(), "Type2".into()],
             consumption_factor: 1.0,
+            curves: Default::default(),
+            preset: None,
         },
         preferences: Preferences::default(),
         places: vec![Place {
@@ -75,6 +77,7 @@ fn trip(events: Vec<Event>) -> Trip {
         end: None,
         events,
         stations: vec![Station {
+            tariff: Default::default(),
             id: "st-a".into(),
             name: "A park".into(),
             coord: NEAR_A,
@@ -349,6 +352,7 @@ fn ac_station_is_capped_by_the_car_ac_limit() {
 fn no_charging_at_start_or_end_and_none_without_a_charger() {
     let mut t = trip(vec![flexible("b", 60, None, None)]);
     t.places[0].charger = Some(Charger {
+        tariff: Default::default(),
         power_kw: 11.0,
         plug: "Type2".into(),
     });
@@ -374,6 +378,7 @@ fn private_charger_at_a_separator_charges_overnight_without_walk() {
         flexible("b", 60, None, None),
     ]);
     t.places[0].charger = Some(Charger {
+        tariff: Default::default(),
         power_kw: 11.0,
         plug: "Type2".into(),
     });

@@ -24,6 +24,8 @@ pub fn placeholder_vehicle() -> Vehicle {
         max_ac_kw: 11.0,
         plugs: vec!["CCS".to_string(), "Type2".to_string()],
         consumption_factor: 1.0,
+        curves: Default::default(),
+        preset: None,
     }
 }
 

@@ -19,6 +19,8 @@ pub(super) struct RawVehicle {
     pub max_ac_kw: f64,
     pub plugs: Vec<String>,
     pub consumption_factor: Option<f64>,
+    pub dc_curve: Option<Vec<[f64; 2]>>,
+    pub ac_curve: Option<Vec<[f64; 2]>>,
 }
 
 /// `[preferences]`: every field optional.
@@ -32,6 +34,7 @@ pub(super) struct RawPreferences {
     pub walk_speed_kmh: Option<f64>,
     pub max_walk_m: Option<f64>,
     pub backup_buffer_m: Option<f64>,
+    pub cost: Option<f64>,
 }
 
 /// One `[[place]]`.
@@ -54,6 +57,8 @@ pub(super) struct RawPlace {
 pub(super) struct RawCharger {
     pub power_kw: f64,
     pub plug: String,
+    pub price_per_kwh: Option<f64>,
+    pub session_fee: Option<f64>,
 }
 
 /// `[start]`.
@@ -174,6 +179,8 @@ pub(super) struct RawStation {
     pub power_kw: f64,
     pub plugs: Vec<String>,
     pub points: Option<u32>,
+    pub price_per_kwh: Option<f64>,
+    pub session_fee: Option<f64>,
 }
 
 /// `[travel]`: `detour`, or `ids` + `distance_km` + `duration_min`.

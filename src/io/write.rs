@@ -34,6 +34,12 @@ pub fn to_toml(trip: &Trip) -> String {
     if v.consumption_factor.to_bits() != 1.0f64.to_bits() {
         w.kv("consumption_factor", num(v.consumption_factor));
     }
+    if let Some(c) = &v.curves.dc {
+        w.kv("dc_curve", curve(c));
+    }
+    if let Some(c) = &v.curves.ac {
+        w.kv("ac_curve", curve(c));
+    }
 
     let p = &trip.preferences;
     w.header("[preferences]");
@@ -44,6 +50,9 @@ pub fn to_toml(trip: &Trip) -> String {
     w.kv("walk_speed_kmh", num(p.walk_speed_kmh));
     w.kv("max_walk_m", num(p.max_walk_m));
     w.kv("backup_buffer_m", num(p.backup_buffer_m));
+    if p.cost != 0.0 {
+        w.kv("cost", num(p.cost));
+    }
 
     for place in &trip.places {
         w.header("[[place]]");
@@ -52,9 +61,10 @@ pub fn to_toml(trip: &Trip) -> String {
         w.kv("lon", num(place.coord.lon));
         if let Some(c) = &place.charger {
             let value = format!(
-                "{{ power_kw = {}, plug = {} }}",
+                "{{ power_kw = {}, plug = {}{} }}",
                 num(c.power_kw),
-                string(&c.plug)
+                string(&c.plug),
+                tariff_inline(&c.tariff)
             );
             w.kv("charger", value);
         }
@@ -87,6 +97,12 @@ pub fn to_toml(trip: &Trip) -> String {
         if s.points != 1 {
             w.kv("points", s.points.to_string());
         }
+        if let Some(p) = s.tariff.price_per_kwh {
+            w.kv("price_per_kwh", num(p));
+        }
+        if let Some(f) = s.tariff.session_fee {
+            w.kv("session_fee", num(f));
+        }
     }
 
     match &trip.travel {
@@ -103,6 +119,27 @@ pub fn to_toml(trip: &Trip) -> String {
         }
     }
     w.out
+}
+
+/// A charging curve as `[[soc_pct, kw], ...]`.
+fn curve(points: &[crate::model::CurvePoint]) -> String {
+    let items: Vec<String> = points
+        .iter()
+        .map(|p| format!("[{}, {}]", num(p.soc_pct), num(p.kw)))
+        .collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// A private charger's tariff as extra inline-table fields (`, price_per_kwh = ..`).
+fn tariff_inline(t: &crate::model::Tariff) -> String {
+    let mut out = String::new();
+    if let Some(p) = t.price_per_kwh {
+        out.push_str(&format!(", price_per_kwh = {}", num(p)));
+    }
+    if let Some(f) = t.session_fee {
+        out.push_str(&format!(", session_fee = {}", num(f)));
+    }
+    out
 }
 
 /// Builds the text line by line.

@@ -76,6 +76,44 @@ pub struct Vehicle {
     pub plugs: Vec<String>,
     /// Range used per driven km (1.0 = the range is in driven km; 1.2 in winter).
     pub consumption_factor: f64,
+    /// Charging curves (power the car accepts by state of charge); absent: flat.
+    pub curves: Curves,
+    /// The preset the missing fields were filled from (`assets/vehicles.toml`).
+    pub preset: Option<String>,
+}
+
+/// The charging curves of a vehicle: `None` means flat at `max_dc_kw` / `max_ac_kw`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Curves {
+    /// `dc_curve`: the DC power limit over the state of charge.
+    pub dc: Option<Vec<CurvePoint>>,
+    /// `ac_curve`: the AC power limit over the state of charge.
+    pub ac: Option<Vec<CurvePoint>>,
+}
+
+/// One point `[soc_pct, kw]` of a charging curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvePoint {
+    /// State of charge, % of `max_range_km` (0..=100).
+    pub soc_pct: f64,
+    /// Power the car accepts there, kW (≥ 0).
+    pub kw: f64,
+}
+
+/// What charging costs at a charger; both parts optional (absent: free).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Tariff {
+    /// Price per kWh charged (currency units of the user's choice).
+    pub price_per_kwh: Option<f64>,
+    /// Fixed price per charging session.
+    pub session_fee: Option<f64>,
+}
+
+impl Tariff {
+    /// The price of one session that charges `kwh`.
+    pub fn cost(&self, kwh: f64) -> f64 {
+        self.price_per_kwh.unwrap_or(0.0) * kwh + self.session_fee.unwrap_or(0.0)
+    }
 }
 
 /// The driver's preferences (DESIGN §1, §3, §5).
@@ -89,6 +127,8 @@ pub struct Preferences {
     pub charge: f64,
     /// Tie-break weight per charging session, ε.
     pub epsilon: f64,
+    /// Weight on money spent charging (0: the paper's objective), outside the sum of w_d, w_t, w_c.
+    pub cost: f64,
     /// Walking speed between station and event, km/h.
     pub walk_speed_kmh: f64,
     /// Stations farther than this from an event are not considered, m.
@@ -104,6 +144,7 @@ impl Default for Preferences {
             time: 0.4,
             charge: 0.2,
             epsilon: 0.001,
+            cost: 0.0,
             walk_speed_kmh: 4.5,
             max_walk_m: 600.0,
             backup_buffer_m: 150.0,
@@ -153,6 +194,8 @@ pub struct Charger {
     pub power_kw: f64,
     /// Plug type.
     pub plug: String,
+    /// What charging there costs (the home tariff).
+    pub tariff: Tariff,
 }
 
 /// The start of the trip.
@@ -188,6 +231,8 @@ pub struct Station {
     pub plugs: Vec<String>,
     /// Number of charging points.
     pub points: u32,
+    /// What charging there costs.
+    pub tariff: Tariff,
 }
 
 /// How travel distance and time between locations are found (DESIGN §2).

@@ -42,6 +42,9 @@
 //! | E038 | a station with no charging points |
 //! | E039 | a date-time more than [`MAX_TRIP_DAYS`] days after the start, or a longer duration |
 //! | E040 | more than [`MAX_EVENTS`] events or [`MAX_LOCATIONS`] locations |
+//! | E041 | a charging curve whose points are not sorted by SoC, or lacks 0 % or 100 % |
+//! | E042 | a charging curve point with a SoC outside 0–100 % or a power < 0 (or not finite) |
+//! | E043 | a negative (or not finite) price per kWh or session fee |
 //! | W001 | weights do not sum to 1 (they are scaled to sum 1) |
 //! | W002 | detour below 1 (roads shorter than the great circle) |
 //! | W003 | the range at the start is below the reserve |
@@ -50,6 +53,7 @@ use chrono::{NaiveDateTime, Timelike};
 
 use super::Trip;
 
+mod curves;
 mod ids;
 mod limits;
 mod matrix;
@@ -104,6 +108,7 @@ pub fn validate(trip: &Trip) -> Vec<Issue> {
         );
     }
     numbers::check(trip, &mut found);
+    curves::tariffs(trip, &mut found);
     limits::check(trip, &mut found);
     ids::check(trip, &mut found);
     times::check(trip, &mut found);

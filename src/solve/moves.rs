@@ -145,11 +145,9 @@ impl<'a> Search<'a> {
         for (s, v) in self.route.iter().zip(&self.visits) {
             let plug = if s.charge { v.depart - v.arrive } else { 0 };
             self.plug.push(plug);
-            self.nodes.push(Summary::stop(
-                inst,
-                s,
-                inst.rate[s.loc as usize] * plug as f64,
-            ));
+            let l = s.loc as usize;
+            let gain = inst.potential_gain(l, v.range_km, plug);
+            self.nodes.push(Summary::stop(inst, s, gain));
         }
         self.pre.clear();
         self.pre.push(Summary::start(inst));
@@ -206,11 +204,9 @@ impl<'a> Search<'a> {
             charge: s.charge && self.inst.can_charge(loc as usize),
             ..s
         };
-        Summary::stop(
-            self.inst,
-            &moved,
-            self.inst.rate[loc as usize] * self.plug[i] as f64,
-        )
+        let k = self.visits[i].range_km;
+        let gain = self.inst.potential_gain(loc as usize, k, self.plug[i]);
+        Summary::stop(self.inst, &moved, gain)
     }
 
     /// Summary of stop `i`.

@@ -1,7 +1,8 @@
 //! One charging session (`docs/model.md`, step 4): the selected station, its
 //! backups, the walk, the power and the gain.
 
-use super::stations::{Choice, rate_km_per_sec};
+use super::curve::max_gain_km;
+use super::stations::Choice;
 use super::stay::Times;
 use super::tol::{km_eq, km_le, min_eq_secs};
 use super::{Sink, code, num};
@@ -37,7 +38,7 @@ pub(super) fn check(
     } else {
         0
     };
-    let mut rate = None;
+    let mut charger = None;
     match offer {
         Offer::Unknown => {}
         Offer::None => {
@@ -46,7 +47,7 @@ pub(super) fn check(
         }
         Offer::Charger(c) => {
             walk = c.walk_secs;
-            rate = Some(rate_km_per_sec(&trip.vehicle, c.power_kw));
+            charger = Some((c.station_kw, c.power_kw));
             if charge.station != c.id {
                 let msg = format!(
                     "charges at {name} at {:?}, but the selected charger is {:?}",
@@ -87,9 +88,11 @@ pub(super) fn check(
             format!("negative gain {} km at {name}", num(gain)),
         );
     }
-    if let (Some(rate), Some(a), Some(g)) = (rate, t.arrive, t.depart) {
+    if let (Some((station_kw, kw)), Some(a), Some(g)) = (charger, t.arrive, t.depart) {
         let plugged = (g - a).max(0);
-        let cap = rate * plugged as f64;
+        let v = &trip.vehicle;
+        let from = range_on_arrival.max(v.reserve_km);
+        let cap = max_gain_km(v, station_kw, kw, from, plugged as f64);
         if !km_le(gain, cap) {
             let msg = format!(
                 "gains {} km at {name}, more than {} km in {} min plugged in",

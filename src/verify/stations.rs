@@ -21,6 +21,10 @@ pub(super) struct Choice {
     pub walk_secs: i64,
     /// Effective power after the car's AC/DC cap, kW.
     pub power_kw: f64,
+    /// The charger's own power, kW (AC or DC, hence which curve).
+    pub station_kw: f64,
+    /// What charging there costs.
+    pub tariff: crate::model::Tariff,
     /// The next two eligible public stations, best first.
     pub backups: Vec<String>,
 }
@@ -31,6 +35,8 @@ struct Ranked {
     id: String,
     walk_secs: i64,
     power_kw: f64,
+    station_kw: f64,
+    tariff: crate::model::Tariff,
     score: f64,
 }
 
@@ -46,6 +52,8 @@ pub(super) fn choose(trip: &Trip, loc: &Loc) -> Option<Choice> {
             id: format!("place:{}", place.id),
             walk_secs: 0,
             power_kw: effective_kw(&trip.vehicle, charger.power_kw),
+            station_kw: charger.power_kw,
+            tariff: charger.tariff,
             backups: ranked.iter().take(2).map(|r| r.id.clone()).collect(),
         });
     }
@@ -55,6 +63,8 @@ pub(super) fn choose(trip: &Trip, loc: &Loc) -> Option<Choice> {
         id: best.id,
         walk_secs: best.walk_secs,
         power_kw: best.power_kw,
+        station_kw: best.station_kw,
+        tariff: best.tariff,
         backups: it.take(2).map(|r| r.id).collect(),
     })
 }
@@ -82,6 +92,8 @@ fn rank(trip: &Trip, loc: &Loc) -> Vec<Ranked> {
                 id: s.id.clone(),
                 walk_secs,
                 power_kw,
+                station_kw: s.power_kw,
+                tariff: s.tariff,
                 score,
             })
         })
@@ -112,6 +124,7 @@ pub(super) fn effective_kw(v: &Vehicle, power_kw: f64) -> f64 {
 }
 
 /// Range gained per second plugged in at this effective power, km/s.
+#[cfg(test)]
 pub(super) fn rate_km_per_sec(v: &Vehicle, power_kw: f64) -> f64 {
     power_kw / v.consumption_kwh_per_100km * 100.0 / 3600.0
 }
@@ -132,11 +145,14 @@ mod tests {
             max_ac_kw: 11.0,
             plugs: vec!["CCS".into(), "Type2".into()],
             consumption_factor: 1.0,
+            curves: Default::default(),
+            preset: None,
         }
     }
 
     fn station(id: &str, lat: f64, kw: f64, plugs: &[&str], points: u32) -> Station {
         Station {
+            tariff: Default::default(),
             id: id.into(),
             name: id.into(),
             coord: Coord { lat, lon: 12.0 },
@@ -243,6 +259,7 @@ mod tests {
     #[test]
     fn private_charger_is_selected_with_public_backups() {
         let charger = Charger {
+            tariff: Default::default(),
             power_kw: 22.0,
             plug: "type2".into(),
         };
@@ -257,6 +274,7 @@ mod tests {
     #[test]
     fn private_charger_with_a_foreign_plug_is_ignored() {
         let charger = Charger {
+            tariff: Default::default(),
             power_kw: 22.0,
             plug: "Schuko".into(),
         };

@@ -55,6 +55,7 @@ pub(super) fn build(
         },
         coord: base_coord,
         charger: wallbox.then(|| Charger {
+            tariff: Default::default(),
             power_kw: 11.0,
             plug: "Type2".to_string(),
         }),

@@ -151,6 +151,7 @@ pub(super) fn place(
             let (area, coord) = random_point(rng, city);
             let name = station_name(rng, power, &area);
             let station = Station {
+                tariff: Default::default(),
                 id: String::new(),
                 name,
                 coord,
@@ -187,6 +188,7 @@ fn anchored(
     walk_m: f64,
 ) -> (Station, StationOrigin) {
     let station = Station {
+        tariff: Default::default(),
         id: String::new(),
         name,
         coord,

@@ -43,6 +43,8 @@ pub(super) fn draw(rng: &mut ChaCha8Rng) -> Vehicle {
         max_ac_kw: ac,
         plugs: plugs.iter().map(|s| s.to_string()).collect(),
         consumption_factor: 1.0,
+        curves: Default::default(),
+        preset: None,
     }
 }
 

@@ -10,7 +10,8 @@ use crate::io::raw::{
 };
 use crate::model::validate::{FORMAT, Issue};
 use crate::model::{
-    Charger, Coord, End, Place, Preferences, Start, Station, Travel, TravelMatrix, Trip, Vehicle,
+    Charger, Coord, CurvePoint, Curves, End, Place, Preferences, Start, Station, Tariff, Travel,
+    TravelMatrix, Trip, Vehicle,
 };
 
 /// The top-level keys of a trip file.
@@ -264,7 +265,20 @@ fn vehicle(v: RawVehicle) -> Vehicle {
         max_ac_kw: v.max_ac_kw,
         plugs: v.plugs,
         consumption_factor: v.consumption_factor.unwrap_or(1.0),
+        curves: Curves {
+            dc: v.dc_curve.map(curve),
+            ac: v.ac_curve.map(curve),
+        },
+        preset: None,
     }
+}
+
+/// `[[soc_pct, kw], ...]` as curve points.
+fn curve(points: Vec<[f64; 2]>) -> Vec<CurvePoint> {
+    points
+        .into_iter()
+        .map(|[soc_pct, kw]| CurvePoint { soc_pct, kw })
+        .collect()
 }
 
 fn preferences(p: RawPreferences) -> Preferences {
@@ -277,6 +291,7 @@ fn preferences(p: RawPreferences) -> Preferences {
         walk_speed_kmh: p.walk_speed_kmh.unwrap_or(d.walk_speed_kmh),
         max_walk_m: p.max_walk_m.unwrap_or(d.max_walk_m),
         backup_buffer_m: p.backup_buffer_m.unwrap_or(d.backup_buffer_m),
+        cost: p.cost.unwrap_or(d.cost),
     }
 }
 
@@ -291,6 +306,10 @@ fn place(p: RawPlace) -> Place {
         charger: p.charger.map(|c| Charger {
             power_kw: c.power_kw,
             plug: c.plug,
+            tariff: Tariff {
+                price_per_kwh: c.price_per_kwh,
+                session_fee: c.session_fee,
+            },
         }),
     }
 }
@@ -306,6 +325,10 @@ fn station(s: RawStation) -> Station {
         power_kw: s.power_kw,
         plugs: s.plugs,
         points: s.points.unwrap_or(1),
+        tariff: Tariff {
+            price_per_kwh: s.price_per_kwh,
+            session_fee: s.session_fee,
+        },
     }
 }
 

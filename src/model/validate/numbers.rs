@@ -135,6 +135,12 @@ fn vehicle(trip: &Trip, found: &mut Found) {
     power(v.max_dc_kw, "vehicle.max_dc_kw", found);
     power(v.max_ac_kw, "vehicle.max_ac_kw", found);
     plugs(&v.plugs, "vehicle.plugs", found);
+    if let Some(c) = &v.curves.dc {
+        super::curves::curve(c, "vehicle.dc_curve", found);
+    }
+    if let Some(c) = &v.curves.ac {
+        super::curves::curve(c, "vehicle.ac_curve", found);
+    }
 }
 
 fn preferences(trip: &Trip, found: &mut Found) {
@@ -187,6 +193,14 @@ fn preferences(trip: &Trip, found: &mut Found) {
             "E011",
             format!("epsilon = {} is not a number ≥ 0", p.epsilon),
             "write a small weight ≥ 0, e.g. 0.001",
+        );
+    }
+    if !(p.cost.is_finite() && p.cost >= 0.0) {
+        found.error(
+            "preferences.cost",
+            "E019",
+            format!("weight cost = {} is not a number ≥ 0", p.cost),
+            "write a weight ≥ 0 (0: money does not count)",
         );
     }
     if !(p.walk_speed_kmh.is_finite() && p.walk_speed_kmh > 0.0) {

@@ -57,6 +57,8 @@ fn trip() -> Trip {
             max_ac_kw: 11.0,
             plugs: vec!["CCS".into()],
             consumption_factor: 1.0,
+            curves: Default::default(),
+            preset: None,
         },
         preferences: Preferences::default(),
         places: vec![Place {
@@ -79,6 +81,7 @@ fn trip() -> Trip {
             fixed("b", t(15, 9, 0), t(15, 10, 0)),
         ],
         stations: vec![Station {
+            tariff: Default::default(),
             id: "s".into(),
             name: "s".into(),
             coord: Coord {

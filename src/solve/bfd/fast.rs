@@ -135,7 +135,14 @@ impl Cache {
         let (cost, seen) = finish(inst, &st, self.legs[n]);
         self.seen[n] = seen;
         self.cost = cost;
-        let upto = if all { n } else { last_changed + 1 };
+        // With curves the summaries are not used (see `join`).
+        let upto = if inst.curved() {
+            0
+        } else if all {
+            n
+        } else {
+            last_changed + 1
+        };
         for i in (0..upto.min(n)).rev() {
             let here = self.range_seg(inst, &route[i], &self.seen[i]);
             self.segs[i] = here.then(self.legs[i + 1].0 * inst.factor, &self.segs[i + 1]);
@@ -148,7 +155,8 @@ impl Cache {
     fn range_seg(&self, inst: &Instance, s: &Stop, v: &Seen) -> Seg<f64> {
         let loc = s.loc as usize;
         let g = if s.charge && inst.can_charge(loc) {
-            (inst.rate[loc] * (v.depart - v.arrive) as f64).max(0.0)
+            inst.potential_gain(loc, v.range_km, v.depart - v.arrive)
+                .max(0.0)
         } else {
             0.0
         };
@@ -183,7 +191,7 @@ impl Cache {
                 && st.last_fixed == o.last_fixed
                 && st.last_sep == o.last_sep
             {
-                return self.join(inst, &st, j + 1);
+                return self.join(inst, route, &st, j + 1);
             }
         }
         finish(inst, &st, st.leg_to(inst, inst.end_loc)).0
@@ -206,24 +214,66 @@ impl Cache {
     /// The cost when the state `st` after stop i − 1 agrees in time with
     /// the cached one: the cached totals of the rest, the range through the
     /// summary of the rest.
-    fn join(&self, inst: &Instance, st: &Pass, i: usize) -> Cost {
+    fn join(&self, inst: &Instance, route: &[Stop], st: &Pass, i: usize) -> Cost {
         let o = &self.states[i];
         let tot = &self.cost;
-        let x = -st.k + self.legs[i].0 * inst.factor;
-        let seg = &self.segs[i];
         let (now, was) = (&st.tot, &o.tot);
+        let (end_range_km, short_km) = if !inst.curved() {
+            let x = -st.k + self.legs[i].0 * inst.factor;
+            let seg = &self.segs[i];
+            (-seg.f.at(x), now.short_km + seg.penalty(x))
+        } else if st.k.to_bits() == o.k.to_bits() {
+            (
+                tot.end_range_km,
+                now.short_km + (tot.short_km - was.short_km),
+            )
+        } else {
+            self.replay_range(inst, route, st.k, now.short_km, i)
+        };
         let mut c = Cost {
             distance_km: now.distance_km + (tot.distance_km - was.distance_km),
             day_s: now.day_s + (tot.day_s - was.day_s),
-            end_range_km: -seg.f.at(x),
+            end_range_km,
             charges: now.charges + (tot.charges - was.charges),
             late_s: now.late_s + (tot.late_s - was.late_s),
-            short_km: now.short_km + seg.penalty(x),
+            short_km,
             breaks: now.breaks + (tot.breaks - was.breaks),
             objective: 0.0,
         };
         c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
         c
+    }
+}
+
+impl Cache {
+    /// With charging curves the gain depends on the range on arrival, so the
+    /// range summaries are not exact: the range from stop `i` on is replayed
+    /// with the cached times (the forward pass's own arithmetic, in its order).
+    /// Returns the range at the end and the total shortfall.
+    fn replay_range(
+        &self,
+        inst: &Instance,
+        route: &[Stop],
+        mut k: f64,
+        mut short: f64,
+        i: usize,
+    ) -> (f64, f64) {
+        let n = route.len();
+        for j in i..=n {
+            k -= self.legs[j].0 * inst.factor;
+            if k < inst.kmin - KM_EPS {
+                short += inst.kmin - k;
+                k = inst.kmin;
+            }
+            if j < n {
+                let (s, v) = (&route[j], &self.seen[j]);
+                let loc = s.loc as usize;
+                if s.charge && inst.rate[loc] > 0.0 {
+                    k += inst.gain(loc, k, v.depart - v.arrive);
+                }
+            }
+        }
+        (k, short)
     }
 }
 
@@ -260,81 +310,44 @@ impl From<&Seen> for charging::Seen {
     }
 }
 
-/// Flips the charge flag of stop `j` and returns the cost of the result.
-fn flip(inst: &Instance, route: &mut [Stop], cache: &Cache, j: usize, other: f64) -> Cost {
-    route[j].charge = !route[j].charge;
-    let approx = cache.eval_with(inst, route, j, &route[j..=j], j + 1);
-    settle(approx, other, || evaluate(inst, route))
+/// BFD's judge: each flag by the cache, close calls confirmed by `evaluate`.
+struct Cached<'a> {
+    cache: &'a mut Cache,
 }
 
-/// The greedy charging planner of DESIGN §6, exactly as
-/// `eval::plan_charging`, but judging each flag by the cache. Leaves
-/// `cache` built for the planned route and returns its cost.
+impl charging::Judge for Cached<'_> {
+    fn start(&mut self, inst: &Instance, route: &[Stop]) -> Cost {
+        self.cache.build(inst, route);
+        self.cache.cost
+    }
+
+    fn seen(&self, j: usize) -> charging::Seen {
+        (&self.cache.seen[j]).into()
+    }
+
+    fn first_short(&self, from: usize, n: usize) -> usize {
+        from + self.cache.seen[from..n]
+            .iter()
+            .position(|v| v.short_km > KM_EPS)
+            .unwrap_or(n - from)
+    }
+
+    fn judge(&mut self, inst: &Instance, route: &[Stop], j: usize, other: f64) -> Cost {
+        let approx = self.cache.eval_with(inst, route, j, &route[j..=j], j + 1);
+        settle(approx, other, || evaluate(inst, route))
+    }
+
+    fn accept(&mut self, inst: &Instance, route: &[Stop], j: usize, _: Cost, _: bool) -> Cost {
+        self.cache.refresh(inst, route, j, false);
+        self.cache.cost
+    }
+}
+
+/// The greedy charging planner of DESIGN §6 (`eval::plan_charging`'s rules,
+/// written once in `eval::charging`), judging each flag by the cache.
+/// Leaves `cache` built for the planned route and returns its cost.
 pub fn plan_charging(inst: &Instance, route: &mut [Stop], cache: &mut Cache) -> Cost {
-    for s in route.iter_mut() {
-        s.charge = false;
-    }
-    cache.build(inst, route);
-    let mut cost = cache.cost;
-    let n = route.len();
-    let mut tried = vec![false; n];
-    // A flag set at j changes nothing before j, and j is before the first
-    // shortfall: the search for the next one starts at j.
-    let mut scan_from = 0;
-
-    while cost.short_km > KM_EPS {
-        let first_short = scan_from
-            + cache.seen[scan_from..]
-                .iter()
-                .position(|v| v.short_km > KM_EPS)
-                .unwrap_or(n - scan_from);
-        let upto = first_short.min(n);
-        let Some(j) = charging::best_before(inst, route, &tried, upto, |j| (&cache.seen[j]).into())
-        else {
-            break;
-        };
-        tried[j] = true;
-        let next = flip(inst, route, cache, j, cost.penalised());
-        // The shortfall test is confirmed exactly too when it is close.
-        let next = if (next.short_km - (cost.short_km - KM_EPS)).abs() <= 1e-6 {
-            evaluate(inst, route)
-        } else {
-            next
-        };
-        if next.short_km < cost.short_km - KM_EPS && next.penalised() < cost.penalised() {
-            cache.refresh(inst, route, j, false);
-            cost = cache.cost;
-            scan_from = j;
-        } else {
-            route[j].charge = false;
-        }
-    }
-
-    if inst.weights.charge > 0.0 {
-        let ranked = charging::extra_ranking(inst, route, |j| (&cache.seen[j]).into());
-        for j in ranked {
-            let next = flip(inst, route, cache, j, cost.penalised() - 1e-12);
-            if next.penalised() < cost.penalised() - 1e-12 {
-                cache.refresh(inst, route, j, false);
-                cost = cache.cost;
-            } else {
-                route[j].charge = false;
-            }
-        }
-    }
-
-    for j in 0..n {
-        if route[j].charge {
-            let next = flip(inst, route, cache, j, cost.penalised());
-            if next.penalised() <= cost.penalised() {
-                cache.refresh(inst, route, j, false);
-                cost = cache.cost;
-            } else {
-                route[j].charge = true;
-            }
-        }
-    }
-    cost
+    charging::greedy(inst, route, &mut Cached { cache })
 }
 
 #[cfg(test)]

@@ -58,6 +58,10 @@ pub(crate) enum Tag {
     GainCap(usize),
     /// Gain up to power × plugged time (node).
     GainRate(usize),
+    /// Gain within a tangent cut of the charging curve (node).
+    GainCurve(usize),
+    /// Not this route with these charge flags again (its true gain is lower; docs/mip.md).
+    NoGood,
     /// Order variables along a drive (arc).
     Position(usize),
     /// A segment's closing arrival covers its drives, stays and walks (segment).

@@ -148,6 +148,9 @@ pub(super) fn range_rows(m: &mut Model, inst: &Instance, p: &Prep, charging: boo
         }
         let plugged = depart(m, inst, p, i).col(m.idx.a[i], -1.0);
         let single = p.ev_nodes[i].len() == 1;
+        if let Some(k) = m.idx.k[i] {
+            curve_rows(m, inst, p, i, (c, k), &plugged, single);
+        }
         for &v in &p.ev_nodes[i] {
             let Some(r) = m.idx.r[v] else { continue };
             let per_min = p.nodes[v].rate * 60.0;
@@ -156,6 +159,69 @@ pub(super) fn range_rows(m: &mut Model, inst: &Instance, p: &Prep, charging: boo
                 m.row(lhs, Sense::Le, 0.0, Tag::GainRate(v));
             } else {
                 m.row(lhs.col(r, cmax), Sense::Le, cmax, Tag::GainRate(v));
+            }
+        }
+    }
+}
+
+/// Tangent cuts of the charging curve (docs/mip.md, "Charging curves"):
+/// with T(x) the seconds to charge from the event's lowest arrival range
+/// `lo` to x, convex where the rate does not rise with the range, the true
+/// gain c from arrival range k in t plugged seconds satisfies
+/// T(k + c) − T(k) ≤ t. T lies above each tangent at q and below its secant
+/// over [lo, hi], so every plan satisfies
+/// T(q) + (k + c − q) / r(q) ≤ S(k) + t: a relaxation, valid for the bound.
+fn curve_rows(
+    m: &mut Model,
+    inst: &Instance,
+    p: &Prep,
+    i: usize,
+    (c, k): (usize, usize),
+    plugged: &Lin,
+    single: bool,
+) {
+    let (lo, hi) = (p.klo[i].max(0.0), p.khi[i].min(inst.kmax));
+    let cmax = inst.kmax - p.klo[i];
+    for &v in &p.ev_nodes[i] {
+        let Some(r) = m.idx.r[v] else { continue };
+        let Some(prof) = &inst.profile[p.nodes[v].loc] else {
+            continue;
+        };
+        // Convex only where the rate never rises from `lo` on.
+        let knots = prof.knots();
+        let rising = knots
+            .windows(2)
+            .any(|w| w[1].0 > lo && w[1].1 > w[0].1 + 1e-15);
+        let t_hi = prof.time_between(lo, hi);
+        if rising || !t_hi.is_finite() || hi <= lo {
+            continue;
+        }
+        let slope = t_hi / (hi - lo);
+        let mut qs: Vec<f64> = knots.iter().map(|kn| kn.0).filter(|&q| q > lo).collect();
+        let mids: Vec<f64> = std::iter::once(lo)
+            .chain(qs.iter().copied())
+            .collect::<Vec<_>>()
+            .windows(2)
+            .map(|w| (w[0] + w[1]) / 2.0)
+            .collect();
+        qs.extend(mids);
+        qs.push(lo);
+        for q in qs {
+            let rq = prof.rate_at(q);
+            let tq = prof.time_between(lo, q);
+            if rq <= 1e-9 || !tq.is_finite() || q > inst.kmax {
+                continue;
+            }
+            let rhs = q / rq - tq - slope * lo;
+            let lhs = Lin::default()
+                .col(c, 1.0 / rq)
+                .col(k, 1.0 / rq - slope)
+                .plus(plugged, -60.0);
+            if single {
+                m.row(lhs, Sense::Le, rhs, Tag::GainCurve(v));
+            } else {
+                let big = cmax / rq;
+                m.row(lhs.col(r, big), Sense::Le, rhs + big, Tag::GainCurve(v));
             }
         }
     }

@@ -119,16 +119,61 @@ pub(crate) fn run(
         z.cuts = added;
         z.fixed = fixed;
     }
-    let left = opts.time_limit.map(|l| l.saturating_sub(started.elapsed()));
-    if cancel.load(Ordering::Relaxed) || left.is_some_and(|l| l.is_zero()) {
-        return out;
+    let mut start_point = start_point;
+    let mut rounds = 0;
+    loop {
+        let left = opts.time_limit.map(|l| l.saturating_sub(started.elapsed()));
+        if cancel.load(Ordering::Relaxed) || left.is_some_and(|l| l.is_zero()) {
+            return out;
+        }
+        let Some(x) = solve_round(
+            inst,
+            &p,
+            &m,
+            opts,
+            left,
+            start_point.take(),
+            &watch,
+            fallback.as_ref(),
+            &mut out,
+        ) else {
+            return out;
+        };
+        if !inst.curved() {
+            return out;
+        }
+        // With charging curves the model's gains are an upper bound: the
+        // incumbent is proven only when the evaluator reaches its value.
+        match curve_round(inst, &p, &mut m, &x, &mut out) {
+            Some(()) if rounds < CURVE_ROUNDS => rounds += 1,
+            _ => return out,
+        }
     }
-    let mut hm = match to_highs(&m) {
+}
+
+/// Rounds of "exclude the incumbent and solve again" with charging curves.
+const CURVE_ROUNDS: usize = 40;
+
+/// One HiGHS solve of `m`: sets `out`'s status, bound, gap and plan; the
+/// solution's columns when it has an incumbent.
+#[allow(clippy::too_many_arguments)]
+fn solve_round(
+    inst: &Instance,
+    p: &Prep,
+    m: &Model,
+    opts: &MipOptions,
+    left: Option<Duration>,
+    start_point: Option<Vec<f64>>,
+    watch: &ffi::Watch,
+    fallback: Option<&(Vec<Stop>, crate::eval::Cost)>,
+    out: &mut MipOutcome,
+) -> Option<Vec<f64>> {
+    let mut hm = match to_highs(m) {
         Ok(hm) => hm,
         Err(e) => {
             out.diagnostics
                 .push(format!("HiGHS could not take the model: {e}"));
-            return out;
+            return None;
         }
     };
     set_options(&mut hm, opts, left);
@@ -143,23 +188,39 @@ pub(crate) fn run(
         }
     }
     let solve_started = Instant::now();
-    let solved = ffi::solve(hm, &watch);
-    out.solve_s = solve_started.elapsed().as_secs_f64();
+    let solved = ffi::solve(hm, watch);
+    out.solve_s += solve_started.elapsed().as_secs_f64();
     let mut solved = match solved {
         Ok(s) => s,
         Err(e) => {
             out.diagnostics.push(format!("HiGHS failed: {e:?}"));
-            return out;
+            return None;
         }
     };
-    out.nodes = ffi::node_count(&solved);
+    out.nodes += ffi::node_count(&solved);
     let has_plan = solved.primal_solution_status() == HighsSolutionStatus::Feasible;
+    // Rounds after the first (charging curves) excluded plans worth at least the best found.
+    let excluded = m.rows.iter().any(|r| r.tag == Tag::NoGood);
+    let had_plan = excluded && out.cost.is_some_and(|c| c.feasible());
     out.status = match solved.status() {
         HighsModelStatus::Optimal if has_plan => MipStatus::Optimal,
+        HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible if had_plan => {
+            // Only after excluding plans (charging curves): the best found is optimal.
+            MipStatus::Optimal
+        }
         HighsModelStatus::Infeasible | HighsModelStatus::UnboundedOrInfeasible => {
             MipStatus::Infeasible
         }
         _ if has_plan => MipStatus::Feasible,
+        HighsModelStatus::ReachedTimeLimit
+        | HighsModelStatus::ReachedIterationLimit
+        | HighsModelStatus::ReachedSolutionLimit
+        | HighsModelStatus::ReachedInterrupt
+        | HighsModelStatus::ReachedMemoryLimit
+            if had_plan =>
+        {
+            MipStatus::Feasible
+        }
         HighsModelStatus::ReachedTimeLimit
         | HighsModelStatus::ReachedIterationLimit
         | HighsModelStatus::ReachedSolutionLimit
@@ -171,30 +232,102 @@ pub(crate) fn run(
             MipStatus::NoSolution
         }
     };
+    let best_true = out
+        .cost
+        .filter(|c| excluded && c.feasible())
+        .map(|c| c.objective);
     if let Ok(b) = solved.double_info_value(c"mip_dual_bound")
         && b.is_finite()
     {
-        out.bound = Some(b + m.offset);
+        // Plans excluded in earlier rounds are worth at least the best found.
+        let b = b + m.offset;
+        out.bound = Some(best_true.map_or(b, |t| b.min(t)));
+    } else if out.status == MipStatus::Optimal && !has_plan {
+        out.bound = best_true;
     }
     if out.status == MipStatus::Infeasible {
         out.bound = None;
-        out.diagnostics = infeasible_diagnostics(
-            inst,
-            &p,
-            &m,
-            &mut solved,
-            fallback.as_ref().map(|f| &f.0[..]),
-        );
-        return out;
+        out.diagnostics =
+            infeasible_diagnostics(inst, p, m, &mut solved, fallback.map(|f| &f.0[..]));
+        return None;
     }
     if !has_plan {
-        return out;
+        return None;
     }
     let x = solved.get_solution().columns().to_vec();
     out.mip_objective = Some(solved.objective_value() + m.offset);
     out.gap = Some(solved.mip_gap()).filter(|g| g.is_finite());
-    adopt(inst, &p, &m, &x, &mut out);
-    out
+    adopt(inst, p, m, &x, out);
+    Some(x)
+}
+
+/// After a solve with charging curves: keeps the better of the incumbent's
+/// route with its flags and with the greedy planner's flags; when the
+/// evaluator does not reach the model's value, excludes that route with
+/// those flags (a no-good row) and asks for another round (`Some`).
+fn curve_round(
+    inst: &Instance,
+    p: &Prep,
+    m: &mut Model,
+    x: &[f64],
+    out: &mut MipOutcome,
+) -> Option<()> {
+    let route = warm::route(inst, p, m, x)?;
+    let mut planned = route.clone();
+    let greedy = crate::eval::plan_charging(inst, &mut planned, &mut Vec::new());
+    let best = out.cost.filter(|c| c.feasible()).map(|c| c.objective);
+    if greedy.feasible() && best.is_none_or(|b| greedy.objective < b - 1e-12) {
+        out.route = Some(planned);
+        out.cost = Some(greedy);
+    }
+    let model_f = out.mip_objective?;
+    let best = out.cost.filter(|c| c.feasible()).map(|c| c.objective);
+    let proven_tol = |f: f64| f <= model_f + 1e-7 * model_f.abs().max(1.0);
+    if best.is_some_and(proven_tol) {
+        // The relaxation's value is reached: the plan found is as good as its bound.
+        if out.status == MipStatus::Optimal {
+            out.bound = Some(out.bound.map_or(model_f, |b| b.min(model_f)));
+        }
+        return None;
+    }
+    if out.status != MipStatus::Optimal {
+        return None;
+    }
+    // Not proven: the route with these flags is worth less in truth.
+    out.status = if best.is_some() {
+        MipStatus::Feasible
+    } else {
+        MipStatus::NoSolution
+    };
+    out.bound = Some(best.map_or(model_f, |b| b.min(model_f)));
+    no_good(m, p, x);
+    Some(())
+}
+
+/// A row that removes exactly this route (its drives) with these charge
+/// flags at the nodes it visits.
+fn no_good(m: &mut Model, p: &Prep, x: &[f64]) {
+    let mut lin = model::Lin::default();
+    let mut count = 0.0;
+    let mut visited = vec![false; p.nodes.len()];
+    for (a, arc) in p.arcs.iter().enumerate() {
+        if x[m.idx.x[a]] > 0.5 {
+            lin = lin.col(m.idx.x[a], 1.0);
+            count += 1.0;
+            visited[arc.to] = true;
+        }
+    }
+    for (v, seen) in visited.iter().enumerate() {
+        if let (true, Some(r)) = (*seen, m.idx.r[v]) {
+            if x[r] > 0.5 {
+                lin = lin.col(r, 1.0);
+                count += 1.0;
+            } else {
+                lin = lin.col(r, -1.0);
+            }
+        }
+    }
+    m.row(lin, Sense::Le, count - 1.0, Tag::NoGood);
 }
 
 /// Takes the MIP's route when the evaluator agrees it is feasible (and no
@@ -211,6 +344,10 @@ fn adopt(inst: &Instance, p: &Prep, m: &Model, x: &[f64], out: &mut MipOutcome) 
         return;
     };
     let cost = evaluate(inst, &route);
+    if !cost.feasible() && inst.curved() {
+        // Expected with charging curves: `curve_round` re-plans and decides.
+        return;
+    }
     if !cost.feasible() {
         out.diagnostics
             .push("the evaluator rejects the MIP's plan (numerical tolerance)".into());

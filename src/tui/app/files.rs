@@ -73,6 +73,8 @@ pub fn new_trip(today: NaiveDate) -> Trip {
             max_ac_kw: 11.0,
             plugs: vec!["CCS".into(), "Type2".into()],
             consumption_factor: 1.0,
+            curves: Default::default(),
+            preset: None,
         },
         preferences: Preferences::default(),
         places: vec![Place {

@@ -218,6 +218,7 @@ fn charger(text: &str) -> Result<Charger, String> {
         return Err(bad());
     };
     Ok(Charger {
+        tariff: Default::default(),
         power_kw: number(power).map_err(|_| bad())?,
         plug: plug.clone(),
     })
@@ -247,6 +248,7 @@ pub fn station(text: &str) -> Result<Station, String> {
         None => 1,
     };
     Ok(Station {
+        tariff: Default::default(),
         id,
         name,
         coord,

@@ -30,6 +30,7 @@ fn place(id: &str, c: Coord, charger: Option<Charger>) -> Place {
 fn station(id: &str, c: Coord, kw: f64, plugs: &[&str], points: u32) -> Station {
     let plugs = plugs.iter().map(|p| p.to_string()).collect();
     Station {
+        tariff: Default::default(),
         id: id.into(),
         name: id.into(),
         coord: c,
@@ -119,6 +120,7 @@ pub fn matrix_trip() -> Trip {
         ("mall", "gym", 5.0, 8.0),
     ];
     let wallbox = Charger {
+        tariff: Default::default(),
         power_kw: 11.0,
         plug: "Type2".into(),
     };
@@ -134,6 +136,8 @@ pub fn matrix_trip() -> Trip {
             max_ac_kw: 11.0,
             plugs: vec!["CCS".into(), "Type2".into()],
             consumption_factor: 1.0,
+            curves: Default::default(),
+            preset: None,
         },
         preferences: Preferences::default(),
         places: vec![
@@ -193,6 +197,8 @@ pub fn geo_trip() -> Trip {
             max_ac_kw: 11.0,
             plugs: vec!["CCS".into()],
             consumption_factor: 1.2,
+            curves: Default::default(),
+            preset: None,
         },
         preferences: Preferences {
             distance: 5.0,

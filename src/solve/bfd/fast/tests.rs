@@ -36,6 +36,22 @@ fn random_route(inst: &Instance, rng: &mut ChaCha8Rng) -> Vec<Stop> {
     route
 }
 
+/// Gives the trip's car tapering DC and AC charging curves.
+fn taper(trip: &mut crate::model::Trip) {
+    use crate::model::CurvePoint;
+    let v = &mut trip.vehicle;
+    let pt = |soc_pct, kw| CurvePoint { soc_pct, kw };
+    let (dc, ac) = (v.max_dc_kw, v.max_ac_kw);
+    v.curves.dc = Some(vec![
+        pt(0.0, 0.7 * dc),
+        pt(10.0, dc),
+        pt(50.0, dc),
+        pt(80.0, 0.5 * dc),
+        pt(100.0, 0.1 * dc),
+    ]);
+    v.curves.ac = Some(vec![pt(0.0, ac), pt(85.0, ac), pt(100.0, 0.3 * ac)]);
+}
+
 fn assert_close(got: &Cost, want: &Cost, what: &str) {
     assert_eq!(got.late_s, want.late_s, "{what}: late");
     assert_eq!(got.day_s, want.day_s, "{what}: day time");
@@ -61,7 +77,10 @@ fn the_cache_and_every_change_match_the_forward_pass() {
     for seed in 0..40u64 {
         let mut p = GenParams::new(4 + (seed as usize * 7) % 60, 0, seed);
         p.fixed_share = 0.4;
-        let trip = generate(&p);
+        let mut trip = generate(&p);
+        if seed % 3 == 1 {
+            taper(&mut trip);
+        }
         let inst = crate::solve::prepare(&trip).expect("compiles");
         for round in 0..10 {
             let route = random_route(&inst, &mut rng);
@@ -118,6 +137,9 @@ fn the_charging_planner_matches_the_evaluators() {
             let v = &mut trip.vehicle;
             v.max_range_km = v.max_range_km.min(v.reserve_km + 60.0);
             v.range_km = v.reserve_km + 5.0;
+        }
+        if seed % 3 != 2 {
+            taper(&mut trip);
         }
         let inst = crate::solve::prepare(&trip).expect("compiles");
         for _ in 0..5 {
