@@ -322,7 +322,9 @@ fn assert_verified(trip: &Trip, inst: &Instance, s: &Solution, what: &str) {
     let plan = to_plan(inst, &s.route, &meta);
     let report = verify(trip, &plan);
     assert!(report.is_ok(), "{what}: {report}");
-    if s.optimal {
+    // With curves the last round's incumbent may be worse than the best plan
+    // of an earlier round, which is then proven by the last round's bound.
+    if s.optimal && !inst.curved() {
         let mip_obj: f64 = stat(s, "mip_objective")
             .and_then(|v| v.parse().ok())
             .expect("mip_objective");
@@ -396,6 +398,67 @@ fn mip_matches_exhaustive_enumeration_on_tiny_trips() {
         "{charging} charging, {typed} typed, {nights} multi-day"
     );
     assert!(fixed >= 5, "reduced-cost fixing ran on {fixed} trips only");
+}
+
+/// A steeply tapering DC curve (full power to 30 %, 10 % of it at 100 %)
+/// and an AC curve that drops above 40 %.
+fn taper(trip: &mut Trip) {
+    let v = &mut trip.vehicle;
+    let pt = |soc_pct, kw| CurvePoint { soc_pct, kw };
+    let (dc, ac) = (v.max_dc_kw, v.max_ac_kw);
+    v.curves.dc = Some(vec![pt(0.0, dc), pt(30.0, dc), pt(100.0, 0.1 * dc)]);
+    v.curves.ac = Some(vec![pt(0.0, ac), pt(40.0, ac), pt(100.0, 0.2 * ac)]);
+}
+
+#[test]
+fn with_charging_curves_the_mip_matches_enumeration() {
+    let (mut feasible, mut tapered) = (0, 0);
+    for seed in 0..40u64 {
+        let mut trip = tiny(seed);
+        taper(&mut trip);
+        let inst = prepare(&trip).expect("compiles");
+        let (best, sample) = enumerate(&inst, |_| true);
+        let s = mip(&inst, StopRule::default());
+        let what = format!("tiny {seed} with curves");
+        let Some((f, route)) = best else {
+            assert!(
+                !s.cost.feasible(),
+                "{what}: a plan where enumeration found none"
+            );
+            continue;
+        };
+        feasible += 1;
+        // The curve limits some session of the best plan.
+        let flat = {
+            let mut t = trip.clone();
+            t.vehicle.curves = Curves::default();
+            evaluate(&prepare(&t).expect("compiles"), &route)
+        };
+        tapered += usize::from(flat.end_range_km > evaluate(&inst, &route).end_range_km + 1e-6);
+        assert!(s.optimal, "{what}: {:?}", s.stats);
+        assert!(
+            close(s.cost.objective, f, 1e-6),
+            "{what}: MIP {} vs enumeration {f}",
+            s.cost.objective
+        );
+        assert!(
+            s.bound
+                .is_some_and(|b| b <= f + 1e-6 && b >= f - 1e-6 * f.abs().max(1.0)),
+            "{what}: bound {:?} vs {f}",
+            s.bound
+        );
+        assert_verified(&trip, &inst, &s, &what);
+        for r in sample.iter().chain([&route]) {
+            let model = check_plan(&inst, r)
+                .unwrap_or_else(|e| panic!("{what}: model rejects {r:?}: {e:?}"));
+            assert!(
+                close(model, evaluate(&inst, r).objective, 1e-7),
+                "{what}: model f {model}"
+            );
+        }
+    }
+    assert!(feasible >= 20, "{feasible} feasible");
+    assert!(tapered >= 3, "the curve mattered on {tapered} trips only");
 }
 
 #[test]
