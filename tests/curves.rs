@@ -225,3 +225,39 @@ fn a_curve_that_never_limits_reproduces_the_plans_without_one() {
         }
     }
 }
+
+/// The speed cost of curves (docs/benchmarks.md): evaluations and greedy
+/// plans of BFD routes per second, flat against tapering curves. Prints
+/// only; run with `cargo test --test curves -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement, not a check"]
+fn speed_of_curves() {
+    for n in [30usize, 120] {
+        for curved in [false, true] {
+            let mut t = generate(&GenParams::new(n, 5, 1));
+            if curved {
+                taper(&mut t);
+            }
+            let inst = solve::prepare(&t).expect("compiles");
+            let route = solve::bfd::bfd_route(&inst);
+            let reps = 20_000;
+            let started = std::time::Instant::now();
+            let mut acc = 0.0;
+            for _ in 0..reps {
+                acc += evaluate(&inst, std::hint::black_box(&route)).objective;
+            }
+            let eval_ns = started.elapsed().as_nanos() as f64 / reps as f64;
+            let mut r = route.clone();
+            let mut scratch = Vec::new();
+            let started = std::time::Instant::now();
+            for _ in 0..reps / 20 {
+                acc += evplan::eval::plan_charging(&inst, &mut r, &mut scratch).objective;
+            }
+            let plan_ns = started.elapsed().as_nanos() as f64 / (reps / 20) as f64;
+            let charges = route.iter().filter(|s| s.charge).count();
+            println!(
+                "n {n} curves {curved}: evaluate {eval_ns:.0} ns, plan_charging {plan_ns:.0} ns ({charges} charging stops; {acc:.1})"
+            );
+        }
+    }
+}
