@@ -157,6 +157,8 @@ pub struct Instance {
     pub kmin: f64,
     /// Range used per driven km.
     pub factor: f64,
+    /// Energy per km of range, kWh (consumption / 100): prices charging.
+    pub kwh_per_km: f64,
     /// Objective weights.
     pub weights: Weights,
     /// N_D, N_T (set by `solve::prepare` from the BFD plan).
@@ -414,6 +416,7 @@ pub fn compile(trip: &Trip) -> Result<Instance, CompileError> {
         kmax: v.max_range_km,
         kmin: v.reserve_km,
         factor: v.consumption_factor,
+        kwh_per_km: v.consumption_kwh_per_100km / 100.0,
         weights: Weights {
             distance: wd,
             time: wt,

@@ -115,8 +115,10 @@ pub mod code {
     pub const WALK: &str = "walk";
     /// `power_kw` differs from the recomputed effective power.
     pub const POWER: &str = "power";
-    /// A gain below zero or above rate × plugged time.
+    /// A gain below zero or above what the charging curve allows in the plugged time.
     pub const GAIN: &str = "gain";
+    /// A session's `charging_cost` (or the plan's total) differs from the recomputed price.
+    pub const COST: &str = "cost";
     /// Range on arrival plus gain above the full battery.
     pub const CAPACITY: &str = "capacity";
     /// A component (D, T, K, S) differs from the recomputed one.

@@ -183,7 +183,6 @@ fn every_field() -> Trip {
             walk_speed_kmh: 4.2,
             max_walk_m: 750.0,
             backup_buffer_m: 0.0,
-            cost: 0.25,
         },
         places: vec![home, hotel],
         start: Start {

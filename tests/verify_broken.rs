@@ -303,6 +303,7 @@ fn charging_where_there_is_no_charger() {
             gain_km: 0.0,
             power_kw: 150.0,
             backups: vec![],
+            charging_cost: 0.0,
         });
         p.components.charging_stops = 3;
         p.objective += 0.001;

@@ -97,13 +97,22 @@ pub fn plan(inst: &Instance, route: &[Stop], plan: &PlanJson) -> String {
             wait
         );
         if let Some(ch) = &sj.charge {
+            let soc = |k: f64| 100.0 * k.max(inst.kmin) / inst.kmax;
+            let cost = if ch.charging_cost > 0.0 {
+                format!(", costs {:.2}", ch.charging_cost)
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 out,
-                "         ⚡ charge at {} ({:.0} kW), walk {:.0} min each way, +{:.1} km; backups: {}",
+                "         ⚡ charge at {} ({:.0} kW), walk {:.0} min each way, +{:.1} km ({:.0}→{:.0} %){}; backups: {}",
                 ch.station,
                 ch.power_kw,
                 ch.walk_min,
                 ch.gain_km,
+                soc(v.range_km),
+                soc(v.range_km.max(inst.kmin) + ch.gain_km),
+                cost,
                 if ch.backups.is_empty() {
                     "none".to_string()
                 } else {
@@ -122,6 +131,9 @@ pub fn plan(inst: &Instance, route: &[Stop], plan: &PlanJson) -> String {
         duration(e.leg_s as f64 / 60.0),
         e.range_km
     );
+    if plan.charging_cost > 0.0 {
+        let _ = writeln!(out, "  charging costs {:.2} in all", plan.charging_cost);
+    }
     if !plan.diagnostics.is_empty() {
         let _ = writeln!(out, "\nproblems:");
         for d in &plan.diagnostics {

@@ -227,7 +227,7 @@ pub fn to_plan(inst: &Instance, route: &[Stop], meta: &PlanMeta) -> PlanJson {
     } else {
         "feasible"
     };
-    let stops = r
+    let stops: Vec<StopJson> = r
         .stops
         .iter()
         .map(|sr| {
@@ -242,6 +242,7 @@ pub fn to_plan(inst: &Instance, route: &[Stop], meta: &PlanMeta) -> PlanJson {
                     gain_km: v.gain_km,
                     power_kw: c.power_kw,
                     backups: c.backups.clone(),
+                    charging_cost: c.tariff.cost(v.gain_km * inst.kwh_per_km),
                 });
             StopJson {
                 event: inst.events[s.ev as usize].id.clone(),
@@ -259,7 +260,12 @@ pub fn to_plan(inst: &Instance, route: &[Stop], meta: &PlanMeta) -> PlanJson {
         })
         .collect();
     let w = &inst.weights;
+    let charging_cost = stops
+        .iter()
+        .filter_map(|s: &StopJson| s.charge.as_ref().map(|c| c.charging_cost))
+        .sum();
     PlanJson {
+        charging_cost,
         trip: inst.name.clone(),
         solver: meta.solver.clone(),
         status: status.to_string(),

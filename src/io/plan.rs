@@ -40,6 +40,9 @@ pub struct PlanJson {
     pub stops: Vec<StopJson>,
     /// Problems found: violated constraints, warnings.
     pub diagnostics: Vec<String>,
+    /// What all charging sessions cost together (Σ of each stop's `charging_cost`).
+    #[serde(default)]
+    pub charging_cost: f64,
 }
 
 /// D, T, K and S of DESIGN §5.
@@ -128,7 +131,7 @@ pub struct StopJson {
     pub leg_min: f64,
     /// Range on arrival, km.
     pub range_on_arrival_km: f64,
-    /// The charging session, if the car charges here.
+    /// The charging session, if the car charges here (with its cost).
     pub charge: Option<ChargeJson>,
 }
 
@@ -145,4 +148,8 @@ pub struct ChargeJson {
     pub power_kw: f64,
     /// Backup stations, best first.
     pub backups: Vec<String>,
+    /// What the session costs: energy charged (gain × consumption) × the
+    /// charger's `price_per_kwh` + its `session_fee` (0 where free).
+    #[serde(default)]
+    pub charging_cost: f64,
 }

@@ -34,7 +34,6 @@ pub(super) struct RawPreferences {
     pub walk_speed_kmh: Option<f64>,
     pub max_walk_m: Option<f64>,
     pub backup_buffer_m: Option<f64>,
-    pub cost: Option<f64>,
 }
 
 /// One `[[place]]`.

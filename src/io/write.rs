@@ -50,9 +50,6 @@ pub fn to_toml(trip: &Trip) -> String {
     w.kv("walk_speed_kmh", num(p.walk_speed_kmh));
     w.kv("max_walk_m", num(p.max_walk_m));
     w.kv("backup_buffer_m", num(p.backup_buffer_m));
-    if p.cost != 0.0 {
-        w.kv("cost", num(p.cost));
-    }
 
     for place in &trip.places {
         w.header("[[place]]");

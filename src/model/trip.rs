@@ -127,8 +127,6 @@ pub struct Preferences {
     pub charge: f64,
     /// Tie-break weight per charging session, ε.
     pub epsilon: f64,
-    /// Weight on money spent charging (0: the paper's objective), outside the sum of w_d, w_t, w_c.
-    pub cost: f64,
     /// Walking speed between station and event, km/h.
     pub walk_speed_kmh: f64,
     /// Stations farther than this from an event are not considered, m.
@@ -144,7 +142,6 @@ impl Default for Preferences {
             time: 0.4,
             charge: 0.2,
             epsilon: 0.001,
-            cost: 0.0,
             walk_speed_kmh: 4.5,
             max_walk_m: 600.0,
             backup_buffer_m: 150.0,

@@ -10,13 +10,13 @@ use crate::io::plan::ChargeJson;
 use crate::model::Trip;
 
 /// What the stop's location offers, as far as the verifier knows it.
-pub(super) enum Offer<'c> {
+pub(super) enum Offer<'c, T = Choice> {
     /// The location is unknown (already reported): nothing to compare with.
     Unknown,
     /// The location has no selected charger.
     None,
     /// The selected charger.
-    Charger(&'c Choice),
+    Charger(&'c T),
 }
 
 /// Checks a charging session and returns the one-way walk to use for the
@@ -39,6 +39,10 @@ pub(super) fn check(
         0
     };
     let mut charger = None;
+    let offer_tariff = match &offer {
+        Offer::Charger(c) => Offer::Charger(&c.tariff),
+        _ => Offer::None,
+    };
     match offer {
         Offer::Unknown => {}
         Offer::None => {
@@ -101,6 +105,19 @@ pub(super) fn check(
                 num(plugged as f64 / 60.0)
             );
             sink.push(code::GAIN, stop, msg);
+        }
+    }
+    if let Offer::Charger(c) = offer_tariff {
+        let kwh = gain * trip.vehicle.consumption_kwh_per_100km / 100.0;
+        let want = c.price_per_kwh.unwrap_or(0.0) * kwh + c.session_fee.unwrap_or(0.0);
+        if !((charge.charging_cost - want).abs() <= 1e-6 * want.abs().max(1.0)) {
+            let msg = format!(
+                "charging at {name} costs {}, recomputed {} ({} kWh)",
+                num(charge.charging_cost),
+                num(want),
+                num(kwh)
+            );
+            sink.push(code::COST, stop, msg);
         }
     }
     let max = trip.vehicle.max_range_km;

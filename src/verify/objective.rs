@@ -68,6 +68,19 @@ pub(super) fn check(trip: &Trip, plan: &PlanJson, pass: &Pass, sink: &mut Sink) 
         );
         sink.push(code::OBJECTIVE, None, msg);
     }
+    let total: f64 = plan
+        .stops
+        .iter()
+        .filter_map(|s| s.charge.as_ref().map(|c| c.charging_cost))
+        .sum();
+    if !((plan.charging_cost - total).abs() <= 1e-6 * total.abs().max(1.0)) {
+        let msg = format!(
+            "charging_cost is {}, but the sessions cost {} together",
+            num(plan.charging_cost),
+            num(total)
+        );
+        sink.push(code::COST, None, msg);
+    }
     if let Some(b) = plan.bound
         && !(b <= plan.objective || objective_eq(b, plan.objective))
     {

@@ -291,7 +291,6 @@ fn preferences(p: RawPreferences) -> Preferences {
         walk_speed_kmh: p.walk_speed_kmh.unwrap_or(d.walk_speed_kmh),
         max_walk_m: p.max_walk_m.unwrap_or(d.max_walk_m),
         backup_buffer_m: p.backup_buffer_m.unwrap_or(d.backup_buffer_m),
-        cost: p.cost.unwrap_or(d.cost),
     }
 }
 

@@ -195,14 +195,6 @@ fn preferences(trip: &Trip, found: &mut Found) {
             "write a small weight ≥ 0, e.g. 0.001",
         );
     }
-    if !(p.cost.is_finite() && p.cost >= 0.0) {
-        found.error(
-            "preferences.cost",
-            "E019",
-            format!("weight cost = {} is not a number ≥ 0", p.cost),
-            "write a weight ≥ 0 (0: money does not count)",
-        );
-    }
     if !(p.walk_speed_kmh.is_finite() && p.walk_speed_kmh > 0.0) {
         found.error(
             "preferences.walk_speed_kmh",

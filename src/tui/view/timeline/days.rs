@@ -120,11 +120,22 @@ pub fn days(plan: &Solved) -> Vec<Day> {
             } else {
                 "no walk".to_string()
             };
+            // The gain with the state of charge it takes the car through (the curve's effect).
+            let from = v.range_km.max(inst.kmin);
+            let soc = |k: f64| 100.0 * k / inst.kmax;
+            let money = c.tariff.cost(v.gain_km * inst.kwh_per_km);
+            let cost = if money > 0.0 {
+                format!(", costs {money:.2}")
+            } else {
+                String::new()
+            };
             day.notes.push(format!(
-                "▒ {name}: {} ({:.0} kW), {walk}, +{:.0} km; {backups}",
+                "▒ {name}: {} ({:.0} kW), {walk}, +{:.0} km, {:.0}→{:.0} %{cost}; {backups}",
                 station_name(plan, &c.station),
                 c.power_kw,
-                v.gain_km
+                v.gain_km,
+                soc(from),
+                soc(from + v.gain_km)
             ));
         }
         if inst.windows[s.ev as usize].kind == Kind::Separator {
