@@ -41,6 +41,8 @@ mod write;
 
 pub mod plan;
 
+pub mod presets;
+
 pub use load::{Loaded, load, parse, parse_unchecked};
 pub use problem::{LoadError, Problem, SaveError};
 pub use save::{backup_path, save};

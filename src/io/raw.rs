@@ -11,13 +11,14 @@ use toml::Value;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a [vehicle] table")]
 pub(super) struct RawVehicle {
-    pub range_km: f64,
-    pub max_range_km: f64,
-    pub reserve_km: f64,
-    pub consumption_kwh_per_100km: f64,
-    pub max_dc_kw: f64,
-    pub max_ac_kw: f64,
-    pub plugs: Vec<String>,
+    pub preset: Option<String>,
+    pub range_km: Option<f64>,
+    pub max_range_km: Option<f64>,
+    pub reserve_km: Option<f64>,
+    pub consumption_kwh_per_100km: Option<f64>,
+    pub max_dc_kw: Option<f64>,
+    pub max_ac_kw: Option<f64>,
+    pub plugs: Option<Vec<String>>,
     pub consumption_factor: Option<f64>,
     pub dc_curve: Option<Vec<[f64; 2]>>,
     pub ac_curve: Option<Vec<[f64; 2]>>,

@@ -21,6 +21,9 @@ pub fn to_toml(trip: &Trip) -> String {
 
     let v = &trip.vehicle;
     w.header("[vehicle]");
+    if let Some(p) = &v.preset {
+        w.kv("preset", string(p));
+    }
     w.kv("range_km", num(v.range_km));
     w.kv("max_range_km", num(v.max_range_km));
     w.kv("reserve_km", num(v.reserve_km));

@@ -110,7 +110,8 @@ pub(super) fn check(
     if let Offer::Charger(c) = offer_tariff {
         let kwh = gain * trip.vehicle.consumption_kwh_per_100km / 100.0;
         let want = c.price_per_kwh.unwrap_or(0.0) * kwh + c.session_fee.unwrap_or(0.0);
-        if !((charge.charging_cost - want).abs() <= 1e-6 * want.abs().max(1.0)) {
+        let off = (charge.charging_cost - want).abs();
+        if off.is_nan() || off > 1e-6 * want.abs().max(1.0) {
             let msg = format!(
                 "charging at {name} costs {}, recomputed {} ({} kWh)",
                 num(charge.charging_cost),

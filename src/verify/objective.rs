@@ -73,7 +73,8 @@ pub(super) fn check(trip: &Trip, plan: &PlanJson, pass: &Pass, sink: &mut Sink) 
         .iter()
         .filter_map(|s| s.charge.as_ref().map(|c| c.charging_cost))
         .sum();
-    if !((plan.charging_cost - total).abs() <= 1e-6 * total.abs().max(1.0)) {
+    let off = (plan.charging_cost - total).abs();
+    if off.is_nan() || off > 1e-6 * total.abs().max(1.0) {
         let msg = format!(
             "charging_cost is {}, but the sessions cost {} together",
             num(plan.charging_cost),

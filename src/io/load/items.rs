@@ -102,7 +102,7 @@ pub(super) fn read(table: &DeTable<'_>, file: &str, sink: &mut Sink<'_>) -> Opti
         None => Some(default_name(file)),
         Some(v) => read_value::<String>(v, "name", sink),
     };
-    let vehicle = required::<RawVehicle>(table, "vehicle", sink).map(vehicle);
+    let vehicle = required::<RawVehicle>(table, "vehicle", sink).and_then(|v| vehicle(v, sink));
     let preferences = table
         .get("preferences")
         .and_then(|v| read_table::<RawPreferences>(v, "preferences", "[preferences]", sink))
@@ -255,22 +255,83 @@ fn indexed<R, T>(raw: Vec<Option<R>>, f: fn(R) -> T) -> (Vec<T>, Vec<usize>) {
         .unzip()
 }
 
-fn vehicle(v: RawVehicle) -> Vehicle {
-    Vehicle {
-        range_km: v.range_km,
-        max_range_km: v.max_range_km,
-        reserve_km: v.reserve_km,
-        consumption_kwh_per_100km: v.consumption_kwh_per_100km,
-        max_dc_kw: v.max_dc_kw,
-        max_ac_kw: v.max_ac_kw,
-        plugs: v.plugs,
+/// The vehicle, with the fields it does not set taken from its preset
+/// (`io::presets`); `None` after reporting an unknown preset or a missing field.
+fn vehicle(v: RawVehicle, sink: &mut Sink<'_>) -> Option<Vehicle> {
+    let preset = match v.preset.as_deref() {
+        None => None,
+        Some(id) => {
+            let found = super::super::presets::find(id);
+            if found.is_none() {
+                let ids: Vec<&str> = super::super::presets::all()
+                    .iter()
+                    .map(|p| p.id.as_str())
+                    .collect();
+                sink.push(
+                    "vehicle.preset",
+                    "E044",
+                    format!("unknown vehicle preset `{id}`"),
+                    format!("use one of: {}", ids.join(", ")),
+                );
+                return None;
+            }
+            found
+        }
+    };
+    let mut missing = Vec::new();
+    let mut get = |name: &'static str, own: Option<f64>, from: Option<f64>| {
+        own.or(from).or_else(|| {
+            missing.push(name);
+            None
+        })
+    };
+    let range_km = get("range_km", v.range_km, None);
+    let reserve_km = get("reserve_km", v.reserve_km, None);
+    let max_range_km = get(
+        "max_range_km",
+        v.max_range_km,
+        preset.map(|p| p.max_range_km),
+    );
+    let consumption = get(
+        "consumption_kwh_per_100km",
+        v.consumption_kwh_per_100km,
+        preset.map(|p| p.consumption_kwh_per_100km),
+    );
+    let max_dc_kw = get("max_dc_kw", v.max_dc_kw, preset.map(|p| p.max_dc_kw));
+    let max_ac_kw = get("max_ac_kw", v.max_ac_kw, preset.map(|p| p.max_ac_kw));
+    let plugs = v.plugs.or_else(|| preset.map(|p| p.plugs.clone()));
+    if plugs.is_none() {
+        missing.push("plugs");
+    }
+    for name in &missing {
+        sink.push(
+            "vehicle",
+            "E004",
+            format!("missing field `{name}`"),
+            format!("add {name} = … to [vehicle], or a preset = \"…\" that gives it"),
+        );
+    }
+    Some(Vehicle {
+        range_km: range_km?,
+        max_range_km: max_range_km?,
+        reserve_km: reserve_km?,
+        consumption_kwh_per_100km: consumption?,
+        max_dc_kw: max_dc_kw?,
+        max_ac_kw: max_ac_kw?,
+        plugs: plugs?,
         consumption_factor: v.consumption_factor.unwrap_or(1.0),
         curves: Curves {
-            dc: v.dc_curve.map(curve),
-            ac: v.ac_curve.map(curve),
+            dc: v
+                .dc_curve
+                .map(curve)
+                .or_else(|| preset.map(|p| p.dc_curve.clone())),
+            ac: v
+                .ac_curve
+                .map(curve)
+                .or_else(|| preset.map(|p| p.ac_curve.clone())),
         },
-        preset: None,
-    }
+        preset: v.preset,
+    })
 }
 
 /// `[[soc_pct, kw], ...]` as curve points.

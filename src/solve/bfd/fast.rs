@@ -259,8 +259,8 @@ impl Cache {
         i: usize,
     ) -> (f64, f64) {
         let n = route.len();
-        for j in i..=n {
-            k -= self.legs[j].0 * inst.factor;
+        for (j, leg) in self.legs.iter().enumerate().take(n + 1).skip(i) {
+            k -= leg.0 * inst.factor;
             if k < inst.kmin - KM_EPS {
                 short += inst.kmin - k;
                 k = inst.kmin;

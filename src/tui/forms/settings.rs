@@ -61,8 +61,28 @@ pub fn vehicle_form(trip: &Trip) -> Form {
             };
             Field::text(format!("vehicle.{key}"), label, value, hint)
         })
-        .collect();
+        .collect::<Vec<_>>();
+    // Last, so that the other fields keep their places.
+    let preset = Field::text(
+        "vehicle.preset".to_string(),
+        "preset",
+        v.preset.clone().unwrap_or_default(),
+        "vw-id3-pro, tesla-model3-rwd, hyundai-ioniq5-77, renault-zoe-r135: fills the car and its curves",
+    );
+    let fields = fields.into_iter().chain(std::iter::once(preset)).collect();
     Form::new(FormKind::Vehicle, "Vehicle", fields)
+}
+
+/// Fills the car from preset `id` (all but the range now and the reserve).
+fn apply_preset(v: &mut crate::model::Vehicle, p: &crate::io::presets::Preset) {
+    v.max_range_km = p.max_range_km;
+    v.consumption_kwh_per_100km = p.consumption_kwh_per_100km;
+    v.max_dc_kw = p.max_dc_kw;
+    v.max_ac_kw = p.max_ac_kw;
+    v.plugs = p.plugs.clone();
+    v.curves.dc = Some(p.dc_curve.clone());
+    v.curves.ac = Some(p.ac_curve.clone());
+    v.preset = Some(p.id.clone());
 }
 
 /// The trip with the vehicle of the form.
@@ -72,6 +92,9 @@ pub fn build_vehicle(form: &Form, trip: &Trip) -> Result<Trip, Vec<(usize, Strin
     for (i, f) in form.fields.iter().enumerate() {
         let v = &mut out.vehicle;
         let key = f.key.trim_start_matches("vehicle.");
+        if key == "preset" {
+            continue;
+        }
         if key == "plugs" {
             v.plugs = parse::words(f.input.value());
             continue;
@@ -92,6 +115,23 @@ pub fn build_vehicle(form: &Form, trip: &Trip) -> Result<Trip, Vec<(usize, Strin
             "max_ac_kw" => v.max_ac_kw = x,
             "consumption_factor" => v.consumption_factor = x,
             _ => {}
+        }
+    }
+    // A preset typed in (a new one) wins over the fields; an emptied one is dropped.
+    if let Some((i, f)) = form
+        .fields
+        .iter()
+        .enumerate()
+        .find(|(_, f)| f.key == "vehicle.preset")
+    {
+        let id = f.input.value().trim();
+        if id.is_empty() {
+            out.vehicle.preset = None;
+        } else if trip.vehicle.preset.as_deref() != Some(id) {
+            match crate::io::presets::find(id) {
+                Some(p) => apply_preset(&mut out.vehicle, p),
+                None => errors.push((i, format!("no preset `{id}`"))),
+            }
         }
     }
     if errors.is_empty() {
