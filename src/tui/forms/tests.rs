@@ -179,3 +179,30 @@ fn places_and_stations_edit_by_line() {
     // station[1] of the edited trip is the third line (the first is empty now).
     assert_eq!(f.fields[2].error.as_deref(), Some("too weak [E100]"));
 }
+
+#[test]
+fn the_vehicle_form_offers_every_preset_and_applies_a_new_one() {
+    let trip = two_days();
+    let mut f = settings::vehicle_form(&trip);
+    let i = f
+        .fields
+        .iter()
+        .position(|x| x.key == "vehicle.preset")
+        .expect("preset field");
+    for p in crate::io::presets::all() {
+        assert!(
+            f.fields[i].hint.contains(p.id.as_str()),
+            "{} not offered",
+            p.id
+        );
+    }
+    f.fields[i].input = input::Input::new("hyundai-ioniq5-77");
+    let built = f.build(&trip).expect("builds");
+    let v = &built.vehicle;
+    assert_eq!(v.preset.as_deref(), Some("hyundai-ioniq5-77"));
+    assert_eq!(v.max_dc_kw, 230.0);
+    assert!(v.curves.dc.is_some());
+    assert_eq!(v.range_km, trip.vehicle.range_km);
+    f.fields[i].input = input::Input::new("no-such-car");
+    assert!(f.build(&trip).is_err());
+}
