@@ -31,7 +31,9 @@ fn curve_for(v: &Vehicle, station_kw: f64) -> Vec<(f64, f64)> {
 
 /// The most range (km) the car gains from `range_km` on arrival in `secs`
 /// seconds plugged into a charger of nominal `station_kw` whose effective
-/// power is `power_kw`, up to a full battery.
+/// power is `power_kw`. The battery's size is not a limit here (the
+/// `capacity` check is separate): time left at 100 % counts at the power
+/// the curve gives there, so without a curve this is power × time.
 pub(super) fn max_gain_km(
     v: &Vehicle,
     station_kw: f64,
@@ -40,11 +42,11 @@ pub(super) fn max_gain_km(
     secs: f64,
 ) -> f64 {
     let full = v.max_range_km;
-    if full <= 0.0 || range_km >= full || secs <= 0.0 {
+    if full <= 0.0 || secs <= 0.0 {
         return 0.0;
     }
     let energy = full * v.consumption_kwh_per_100km / 100.0;
-    let s0 = (range_km / full).max(0.0);
+    let s0 = (range_km / full).clamp(0.0, 1.0);
     let mut s = s0;
     let mut hours = secs / 3600.0;
     let pts = curve_for(v, station_kw);
@@ -64,6 +66,7 @@ pub(super) fn max_gain_km(
             pieces.push((sa, pa.min(power_kw), sb, pb.min(power_kw)));
         }
     }
+    let p_full = pieces.last().map_or(0.0, |p| p.3);
     for (sa, pa, sb, pb) in pieces {
         if sb <= s {
             continue;
@@ -94,8 +97,13 @@ pub(super) fn max_gain_km(
         hours -= to_end;
         s = sb;
     }
-    let _ = hours;
-    ((s - s0) * full).clamp(0.0, full - range_km)
+    // Time left at a full battery, at the power the curve gives there.
+    let beyond = if hours > 0.0 && s >= 1.0 {
+        p_full * hours / energy
+    } else {
+        0.0
+    };
+    ((s - s0 + beyond) * full).max(0.0)
 }
 
 #[cfg(test)]
@@ -122,7 +130,8 @@ mod tests {
         let v = car(None);
         // 50 kW at 20 kWh/100 km for 30 min: 125 km.
         assert!((max_gain_km(&v, 50.0, 50.0, 100.0, 1800.0) - 125.0).abs() < 1e-9);
-        assert!((max_gain_km(&v, 50.0, 50.0, 390.0, 1800.0) - 10.0).abs() < 1e-9);
+        // The battery's size is the capacity check's business, not this one's.
+        assert!((max_gain_km(&v, 50.0, 50.0, 390.0, 1800.0) - 125.0).abs() < 1e-9);
     }
 
     #[test]
@@ -134,7 +143,9 @@ mod tests {
         // From 75 %: 60 → 20 kW over 20 kWh takes 80 / 160 · ln 3 = 0.549 h.
         let g = max_gain_km(&v, 60.0, 60.0, 300.0, 1200.0);
         assert!(g > 0.0 && g < 60.0 / 20.0 * 100.0 / 3.0);
-        assert!((max_gain_km(&v, 60.0, 60.0, 300.0, 0.55 * 3600.0) - 100.0).abs() < 1e-9);
+        // 0.55 h reaches full (0.549 h) and the rest runs at 20 kW: 100 km + a little.
+        let g = max_gain_km(&v, 60.0, 60.0, 300.0, 0.55 * 3600.0);
+        assert!(g > 100.0 && g < 100.5, "{g}");
         assert!(max_gain_km(&v, 60.0, 60.0, 300.0, 0.54 * 3600.0) < 100.0);
     }
 }
