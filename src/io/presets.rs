@@ -151,4 +151,25 @@ mod tests {
             "{err}"
         );
     }
+
+    #[test]
+    fn bad_curves_name_file_line_and_point() {
+        let text = "format = 1\n[vehicle]\npreset = \"vw-id3-pro\"\nrange_km = 100\nreserve_km = 20\n\
+             dc_curve = [[0, 50], [60, 40], [40, 30], [100, 10]]\n\
+             ac_curve = [[0, 11], [90, -1]]\n\
+             [[place]]\nid = \"home\"\nlat = 49.0\nlon = 12.0\n\
+             [start]\nplace = \"home\"\nat = 2026-12-14T07:00:00\n\
+             [[event]]\nkind = \"flexible\"\nid = \"a\"\nduration = \"1h\"\nlat = 49.01\nlon = 12.0\n";
+        let err = crate::io::parse(text, "c.toml")
+            .expect_err("bad curves")
+            .to_string();
+        assert!(
+            err.contains("c.toml:6") && err.contains("dc_curve[2]") && err.contains("E041"),
+            "{err}"
+        );
+        assert!(
+            err.contains("c.toml:7") && err.contains("ac_curve[1]") && err.contains("E042"),
+            "{err}"
+        );
+    }
 }
