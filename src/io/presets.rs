@@ -139,7 +139,7 @@ mod tests {
             .expect_err("unknown preset")
             .to_string();
         assert!(
-            err.contains("t.toml:3") && err.contains("E044") && err.contains("vw-id3-pro"),
+            err.contains("t.toml:3") && err.contains("E050") && err.contains("vw-id3-pro"),
             "{err}"
         );
         let missing = base.replace("preset = \"vw-id3-pro\"\n", "");
@@ -164,11 +164,11 @@ mod tests {
             .expect_err("bad curves")
             .to_string();
         assert!(
-            err.contains("c.toml:6") && err.contains("dc_curve[2]") && err.contains("E041"),
+            err.contains("c.toml:6") && err.contains("dc_curve[2]") && err.contains("E047"),
             "{err}"
         );
         assert!(
-            err.contains("c.toml:7") && err.contains("ac_curve[1]") && err.contains("E042"),
+            err.contains("c.toml:7") && err.contains("ac_curve[1]") && err.contains("E048"),
             "{err}"
         );
     }

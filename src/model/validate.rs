@@ -42,10 +42,10 @@
 //! | E038 | a station with no charging points |
 //! | E039 | a date-time more than [`MAX_TRIP_DAYS`] days after the start, or a longer duration |
 //! | E040 | more than [`MAX_EVENTS`] events or [`MAX_LOCATIONS`] locations |
-//! | E041 | a charging curve whose points are not sorted by SoC, or lacks 0 % or 100 % |
-//! | E042 | a charging curve point with a SoC outside 0–100 % or a power < 0 (or not finite) |
-//! | E043 | a negative (or not finite) price per kWh or session fee |
-//! | E044 | an unknown `[vehicle] preset` (reported while reading, see `io::presets`) |
+//! | E047 | a charging curve whose points are not sorted by SoC, or lacks 0 % or 100 % |
+//! | E048 | a charging curve point with a SoC outside 0–100 % or a power < 0 (or not finite) |
+//! | E049 | a negative (or not finite) price per kWh or session fee |
+//! | E050 | an unknown `[vehicle] preset` (reported while reading, see `io::presets`) |
 //! | W001 | weights do not sum to 1 (they are scaled to sum 1) |
 //! | W002 | detour below 1 (roads shorter than the great circle) |
 //! | W003 | the range at the start is below the reserve |

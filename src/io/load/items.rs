@@ -269,7 +269,7 @@ fn vehicle(v: RawVehicle, sink: &mut Sink<'_>) -> Option<Vehicle> {
                     .collect();
                 sink.push(
                     "vehicle.preset",
-                    "E044",
+                    "E050",
                     format!("unknown vehicle preset `{id}`"),
                     format!("use one of: {}", ids.join(", ")),
                 );

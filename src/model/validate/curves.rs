@@ -13,7 +13,7 @@ pub(super) fn curve(points: &[CurvePoint], path: &str, found: &mut Found) {
             bad_point = true;
             found.error(
                 &at,
-                "E042",
+                "E048",
                 format!("state of charge {} % is outside 0–100 %", num(p.soc_pct)),
                 "write each point as [soc_pct, kw] with 0 ≤ soc_pct ≤ 100",
             );
@@ -22,7 +22,7 @@ pub(super) fn curve(points: &[CurvePoint], path: &str, found: &mut Found) {
             bad_point = true;
             found.error(
                 &at,
-                "E042",
+                "E048",
                 format!("power {} kW is not a power ≥ 0", num(p.kw)),
                 "write each point as [soc_pct, kw] with kw ≥ 0",
             );
@@ -34,7 +34,7 @@ pub(super) fn curve(points: &[CurvePoint], path: &str, found: &mut Found) {
     if let Some(i) = (1..points.len()).find(|&i| points[i].soc_pct <= points[i - 1].soc_pct) {
         found.error(
             &format!("{path}[{i}]"),
-            "E041",
+            "E047",
             format!(
                 "the points are not sorted by state of charge: {} % comes after {} %",
                 num(points[i].soc_pct),
@@ -49,7 +49,7 @@ pub(super) fn curve(points: &[CurvePoint], path: &str, found: &mut Found) {
     if first != Some(0.0) || last != Some(100.0) {
         found.error(
             path,
-            "E041",
+            "E047",
             "a charging curve must start at 0 % and end at 100 %",
             "add the points [0, kw] and [100, kw]",
         );
@@ -78,7 +78,7 @@ fn tariff(t: &Tariff, path: &str, found: &mut Found) {
         {
             found.error(
                 &format!("{path}.{name}"),
-                "E043",
+                "E049",
                 format!("{name} = {} is not a price ≥ 0", num(x)),
                 "write a number ≥ 0 (in the currency you use for every price)",
             );
