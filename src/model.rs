@@ -19,3 +19,4 @@ pub use trip::{
     Charger, Coord, End, EngineKind, EngineSpec, FORMAT, Place, Preferences, Start, Station,
     Travel, TravelMatrix, Trip, Vehicle,
 };
+pub use trip::{CurvePoint, Curves, Tariff};

@@ -33,8 +33,8 @@ fn every_good_file_round_trips() {
 
 use chrono::{NaiveDate, NaiveDateTime, TimeDelta};
 use evplan::model::{
-    Candidate, Charger, Coord, End, Event, EventKind, Location, Place, Preferences, Site, Start,
-    Station, Travel, TravelMatrix, Trip, Vehicle,
+    Candidate, Charger, Coord, CurvePoint, Curves, End, Event, EventKind, Location, Place,
+    Preferences, Site, Start, Station, Tariff, Travel, TravelMatrix, Trip, Vehicle,
 };
 use proptest::prelude::*;
 
@@ -54,6 +54,10 @@ fn every_field() -> Trip {
             lon: 12.101_6,
         },
         charger: Some(Charger {
+            tariff: Tariff {
+                price_per_kwh: Some(0.31),
+                session_fee: None,
+            },
             power_kw: 11.0,
             plug: "Type2".into(),
         }),
@@ -145,6 +149,33 @@ fn every_field() -> Trip {
             max_ac_kw: 7.4,
             plugs: vec!["CCS".into(), "Type2".into()],
             consumption_factor: 1.15,
+            curves: Curves {
+                dc: Some(vec![
+                    CurvePoint {
+                        soc_pct: 0.0,
+                        kw: 80.5,
+                    },
+                    CurvePoint {
+                        soc_pct: 55.25,
+                        kw: 100.0,
+                    },
+                    CurvePoint {
+                        soc_pct: 100.0,
+                        kw: 12.0,
+                    },
+                ]),
+                ac: Some(vec![
+                    CurvePoint {
+                        soc_pct: 0.0,
+                        kw: 7.4,
+                    },
+                    CurvePoint {
+                        soc_pct: 100.0,
+                        kw: 3.0,
+                    },
+                ]),
+            },
+            preset: None,
         },
         preferences: Preferences {
             distance: 0.1,
@@ -167,6 +198,10 @@ fn every_field() -> Trip {
         events: vec![fixed, typed, night, open, long],
         stations: vec![
             Station {
+                tariff: Tariff {
+                    price_per_kwh: Some(0.59),
+                    session_fee: Some(1.5),
+                },
                 id: "st-dom".into(),
                 name: "Dom car park".into(),
                 coord: Coord {
@@ -179,6 +214,7 @@ fn every_field() -> Trip {
                 source: Some("osm:node/123".into()),
             },
             Station {
+                tariff: Default::default(),
                 id: "st-1".into(),
                 name: "st-1".into(),
                 coord: Coord {
@@ -278,7 +314,11 @@ fn the_text_is_in_the_layout_of_the_design() {
         "[vehicle]\n",
         "consumption_factor = 1.15\n",
         "[preferences]\n",
-        "charger = { power_kw = 11, plug = \"Type2\" }\n",
+        "charger = { power_kw = 11, plug = \"Type2\", price_per_kwh = 0.31 }\n",
+        "dc_curve = [[0, 80.5], [55.25, 100], [100, 12]]\n",
+        "ac_curve = [[0, 7.4], [100, 3]]\n",
+        "price_per_kwh = 0.59\n",
+        "session_fee = 1.5\n",
         "at = 2026-12-14T07:00:00\n",
         "end = 2026-12-14T10:00:30\n",
         "duration = \"45m 5s 250ms\"\n",

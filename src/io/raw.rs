@@ -11,14 +11,17 @@ use toml::Value;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a [vehicle] table")]
 pub(super) struct RawVehicle {
-    pub range_km: f64,
-    pub max_range_km: f64,
-    pub reserve_km: f64,
-    pub consumption_kwh_per_100km: f64,
-    pub max_dc_kw: f64,
-    pub max_ac_kw: f64,
-    pub plugs: Vec<String>,
+    pub preset: Option<String>,
+    pub range_km: Option<f64>,
+    pub max_range_km: Option<f64>,
+    pub reserve_km: Option<f64>,
+    pub consumption_kwh_per_100km: Option<f64>,
+    pub max_dc_kw: Option<f64>,
+    pub max_ac_kw: Option<f64>,
+    pub plugs: Option<Vec<String>>,
     pub consumption_factor: Option<f64>,
+    pub dc_curve: Option<Vec<[f64; 2]>>,
+    pub ac_curve: Option<Vec<[f64; 2]>>,
 }
 
 /// `[preferences]`: every field optional.
@@ -54,6 +57,8 @@ pub(super) struct RawPlace {
 pub(super) struct RawCharger {
     pub power_kw: f64,
     pub plug: String,
+    pub price_per_kwh: Option<f64>,
+    pub session_fee: Option<f64>,
 }
 
 /// `[start]`.
@@ -182,6 +187,8 @@ pub(super) struct RawStation {
     pub plugs: Vec<String>,
     pub points: Option<u32>,
     pub source: Option<String>,
+    pub price_per_kwh: Option<f64>,
+    pub session_fee: Option<f64>,
 }
 
 /// `[travel]`: `detour`, or `ids` + `distance_km` + `duration_min`, or

@@ -48,6 +48,10 @@
 //! | E044 | an engine profile that is not a profile name |
 //! | E045 | a category event not resolved into candidates yet (run `evplan enrich`) |
 //! | E046 | a category the OSM index does not know (reported by `evplan enrich`) |
+//! | E047 | a charging curve whose points are not sorted by SoC, or lacks 0 % or 100 % |
+//! | E048 | a charging curve point with a SoC outside 0–100 % or a power < 0 (or not finite) |
+//! | E049 | a negative (or not finite) price per kWh or session fee |
+//! | E050 | an unknown `[vehicle] preset` (reported while reading, see `io::presets`) |
 //! | W001 | weights do not sum to 1 (they are scaled to sum 1) |
 //! | W002 | detour below 1 (roads shorter than the great circle) |
 //! | W003 | the range at the start is below the reserve |
@@ -58,6 +62,7 @@ use super::Trip;
 
 mod engine;
 mod category;
+mod curves;
 mod ids;
 mod limits;
 mod matrix;
@@ -113,6 +118,7 @@ pub fn validate(trip: &Trip) -> Vec<Issue> {
         );
     }
     numbers::check(trip, &mut found);
+    curves::tariffs(trip, &mut found);
     limits::check(trip, &mut found);
     ids::check(trip, &mut found);
     times::check(trip, &mut found);

@@ -1,7 +1,8 @@
 //! One charging session (`docs/model.md`, step 4): the selected station, its
 //! backups, the walk, the power and the gain.
 
-use super::stations::{Choice, rate_km_per_sec};
+use super::curve::max_gain_km;
+use super::stations::Choice;
 use super::stay::Times;
 use super::tol::{km_eq, km_le, min_eq_secs};
 use super::{Sink, code, num};
@@ -9,13 +10,13 @@ use crate::io::plan::ChargeJson;
 use crate::model::Trip;
 
 /// What the stop's location offers, as far as the verifier knows it.
-pub(super) enum Offer<'c> {
+pub(super) enum Offer<'c, T = Choice> {
     /// The location is unknown (already reported): nothing to compare with.
     Unknown,
     /// The location has no selected charger.
     None,
     /// The selected charger.
-    Charger(&'c Choice),
+    Charger(&'c T),
 }
 
 /// Checks a charging session and returns the one-way walk to use for the
@@ -37,7 +38,11 @@ pub(super) fn check(
     } else {
         0
     };
-    let mut rate = None;
+    let mut charger = None;
+    let offer_tariff = match &offer {
+        Offer::Charger(c) => Offer::Charger(&c.tariff),
+        _ => Offer::None,
+    };
     match offer {
         Offer::Unknown => {}
         Offer::None => {
@@ -46,7 +51,7 @@ pub(super) fn check(
         }
         Offer::Charger(c) => {
             walk = c.walk_secs;
-            rate = Some(rate_km_per_sec(&trip.vehicle, c.power_kw));
+            charger = Some((c.station_kw, c.power_kw));
             if charge.station != c.id {
                 let msg = format!(
                     "charges at {name} at {:?}, but the selected charger is {:?}",
@@ -87,9 +92,11 @@ pub(super) fn check(
             format!("negative gain {} km at {name}", num(gain)),
         );
     }
-    if let (Some(rate), Some(a), Some(g)) = (rate, t.arrive, t.depart) {
+    if let (Some((station_kw, kw)), Some(a), Some(g)) = (charger, t.arrive, t.depart) {
         let plugged = (g - a).max(0);
-        let cap = rate * plugged as f64;
+        let v = &trip.vehicle;
+        let from = range_on_arrival.max(v.reserve_km);
+        let cap = max_gain_km(v, station_kw, kw, from, plugged as f64);
         if !km_le(gain, cap) {
             let msg = format!(
                 "gains {} km at {name}, more than {} km in {} min plugged in",
@@ -98,6 +105,20 @@ pub(super) fn check(
                 num(plugged as f64 / 60.0)
             );
             sink.push(code::GAIN, stop, msg);
+        }
+    }
+    if let Offer::Charger(c) = offer_tariff {
+        let kwh = gain * trip.vehicle.consumption_kwh_per_100km / 100.0;
+        let want = c.price_per_kwh.unwrap_or(0.0) * kwh + c.session_fee.unwrap_or(0.0);
+        let off = (charge.charging_cost - want).abs();
+        if off.is_nan() || off > 1e-6 * want.abs().max(1.0) {
+            let msg = format!(
+                "charging at {name} costs {}, recomputed {} ({} kWh)",
+                num(charge.charging_cost),
+                num(want),
+                num(kwh)
+            );
+            sink.push(code::COST, stop, msg);
         }
     }
     let max = trip.vehicle.max_range_km;

@@ -135,6 +135,12 @@ fn vehicle(trip: &Trip, found: &mut Found) {
     power(v.max_dc_kw, "vehicle.max_dc_kw", found);
     power(v.max_ac_kw, "vehicle.max_ac_kw", found);
     plugs(&v.plugs, "vehicle.plugs", found);
+    if let Some(c) = &v.curves.dc {
+        super::curves::curve(c, "vehicle.dc_curve", found);
+    }
+    if let Some(c) = &v.curves.ac {
+        super::curves::curve(c, "vehicle.ac_curve", found);
+    }
 }
 
 fn preferences(trip: &Trip, found: &mut Found) {
