@@ -159,8 +159,8 @@ fn every_solver_gives_verified_plans_on_curve_trips() {
         let mut t = trip(4 + seed as usize * 3, 100 + seed, seed % 2 == 1);
         taper(&mut t);
         let inst = solve::prepare(&t).expect("compiles");
-        for name in solve::SOLVER_NAMES {
-            if *name == "mip" && inst.n() > 8 {
+        for name in solve::registry::names() {
+            if name == "mip" && inst.n() > 8 {
                 continue;
             }
             let solver = solve::by_name(name).expect("solver");
@@ -211,8 +211,8 @@ fn a_curve_that_never_limits_reproduces_the_plans_without_one() {
             solve::prepare(&flat).expect("b"),
         );
         assert!(!b.curved());
-        for name in solve::SOLVER_NAMES {
-            if *name == "mip" && a.n() > 10 {
+        for name in solve::registry::names() {
+            if name == "mip" && a.n() > 10 {
                 continue;
             }
             let run = |inst: &Instance| {

@@ -196,6 +196,7 @@ pub fn to_station(s: &StationRec) -> Station {
         power_kw: s.power_kw,
         plugs: s.plugs.clone(),
         points: s.points,
+        tariff: crate::model::Tariff::default(),
         source: Some(s.osm.source()),
     }
 }

@@ -68,7 +68,9 @@ pub fn locations(trip: &Trip) -> Vec<(String, crate::model::Coord)> {
     for e in &trip.events {
         match e.location() {
             Location::Site(Site::Coord(c)) => out.push((e.id.clone(), *c)),
-            Location::Site(Site::Place(_)) => {}
+            // A category event has no location until `evplan enrich` gives it
+            // candidates; compiling the trip refuses it with that advice.
+            Location::Site(Site::Place(_)) | Location::Category(_) => {}
             Location::Candidates(cs) => {
                 for (k, c) in cs.iter().enumerate() {
                     if let Site::Coord(p) = &c.site {
