@@ -97,14 +97,14 @@ pub fn to_toml(trip: &Trip) -> String {
         if s.points != 1 {
             w.kv("points", s.points.to_string());
         }
+        if let Some(source) = &s.source {
+            w.kv("source", string(source));
+        }
         if let Some(p) = s.tariff.price_per_kwh {
             w.kv("price_per_kwh", num(p));
         }
         if let Some(f) = s.tariff.session_fee {
             w.kv("session_fee", num(f));
-        }
-        if let Some(source) = &s.source {
-            w.kv("source", string(source));
         }
     }
 
