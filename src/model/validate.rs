@@ -60,9 +60,9 @@ use chrono::{NaiveDateTime, Timelike};
 
 use super::Trip;
 
-mod engine;
 mod category;
 mod curves;
+mod engine;
 mod ids;
 mod limits;
 mod matrix;
