@@ -62,6 +62,8 @@ pub struct Cost {
     pub end_range_km: f64,
     /// S: charging sessions.
     pub charges: u32,
+    /// M: what the charging sessions cost, currency units.
+    pub money: f64,
     /// Total lateness, seconds (time warp).
     pub late_s: i64,
     /// Total shortfall below the reserve, km.
@@ -92,19 +94,20 @@ impl Cost {
     }
 }
 
-/// f of DESIGN §5 from its components.
-pub fn objective(
-    inst: &Instance,
-    distance_km: f64,
-    day_s: i64,
-    end_range_km: f64,
-    charges: u32,
-) -> f64 {
+/// f of DESIGN §5 from the components of `c` (its `objective` is not read),
+/// with the money term w_m·M/N_M of docs/normalisers.md.
+pub fn objective(inst: &Instance, c: &Cost) -> f64 {
     let w = &inst.weights;
-    w.distance * distance_km / inst.norm.distance_km
-        + w.time * (day_s as f64 / 60.0) / inst.norm.day_minutes
-        + w.charge * (inst.kmax - end_range_km) / (inst.kmax - inst.kmin)
-        + w.epsilon * f64::from(charges)
+    let money = if w.cost > 0.0 {
+        w.cost * c.money / inst.norm.money
+    } else {
+        0.0
+    };
+    w.distance * c.distance_km / inst.norm.distance_km
+        + w.time * (c.day_s as f64 / 60.0) / inst.norm.day_minutes
+        + w.charge * (inst.kmax - c.end_range_km) / (inst.kmax - inst.kmin)
+        + w.epsilon * f64::from(c.charges)
+        + money
 }
 
 #[cfg(test)]

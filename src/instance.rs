@@ -112,6 +112,8 @@ pub struct Weights {
     pub charge: f64,
     /// ε.
     pub epsilon: f64,
+    /// w_m: what charging costs (not part of the sum to 1).
+    pub cost: f64,
 }
 
 /// N_D and N_T of DESIGN §5 (km and minutes), with the lower bounds used.
@@ -121,6 +123,8 @@ pub struct Normalisers {
     pub distance_km: f64,
     /// N_T, minutes (≥ 1).
     pub day_minutes: f64,
+    /// N_M, currency units (> 0): docs/normalisers.md.
+    pub money: f64,
 }
 
 /// A compiled trip.
@@ -137,6 +141,12 @@ pub struct Instance {
     /// Charging rate per location, km per second (0 where there is no charger);
     /// with a curve, the charger's power before the curve (an upper bound).
     pub rate: Vec<f64>,
+    /// Price per km of range gained, per location (price per kWh × kWh per km; 0: free).
+    pub price_km: Vec<f64>,
+    /// Fee per charging session, per location (0: none).
+    pub fee: Vec<f64>,
+    /// Some charger costs money (set by [`compile`] with `price_km`, `fee`).
+    pub has_prices: bool,
     /// The charging curve per location; `None`: flat at `rate`.
     pub profile: Vec<Option<Profile>>,
     /// Some location has a profile (set by [`compile`] with `profile`).
@@ -214,6 +224,30 @@ impl Instance {
             None => self.rate[l] * secs as f64,
             Some(p) => p.gain(k.max(self.kmin), secs as f64),
         }
+    }
+
+    /// What one session that gains `gain_km` costs at location `l`.
+    #[inline(always)]
+    pub fn session_cost(&self, l: usize, gain_km: f64) -> f64 {
+        self.fee[l] + self.price_km[l] * gain_km
+    }
+
+    /// True when some charger costs money and the objective weighs it.
+    #[inline]
+    pub fn prices_matter(&self) -> bool {
+        self.weights.cost > 0.0 && self.has_prices
+    }
+
+    /// What the usable battery (k_max − k_min) costs at the trip's dearest
+    /// charger, fee included; 1 when charging is free everywhere. The scale
+    /// of N_M (docs/normalisers.md).
+    pub fn money_scale(&self) -> f64 {
+        let span = (self.kmax - self.kmin).max(0.0);
+        let dearest = (0..self.locs.len())
+            .filter(|&l| self.can_charge(l))
+            .map(|l| self.session_cost(l, span))
+            .fold(0.0, f64::max);
+        if dearest > 0.0 { dearest } else { 1.0 }
     }
 
     /// True when some charger charges along a curve (not at a flat rate).
@@ -403,6 +437,23 @@ pub(crate) fn compile(trip: &Trip) -> Result<Instance, CompileError> {
         .map(|l| l.charge.as_ref().and_then(|c| c.profile.clone()))
         .collect();
     let has_curves = profile.iter().any(Option::is_some);
+    let kwh_per_km = trip.vehicle.consumption_kwh_per_100km / 100.0;
+    let tariffs: Vec<_> = locs
+        .iter()
+        .map(|l| l.charge.as_ref().map(|c| c.tariff).unwrap_or_default())
+        .collect();
+    let price_km = tariffs
+        .iter()
+        .map(|t| t.price_per_kwh.unwrap_or(0.0) * kwh_per_km)
+        .collect();
+    let fee: Vec<f64> = tariffs
+        .iter()
+        .map(|t| t.session_fee.unwrap_or(0.0))
+        .collect();
+    let has_prices = locs.iter().zip(&tariffs).any(|(l, t)| {
+        l.charge.is_some()
+            && (t.price_per_kwh.unwrap_or(0.0) > 0.0 || t.session_fee.unwrap_or(0.0) > 0.0)
+    });
 
     let (wd, wt, wc) = trip.preferences.normalised_weights();
     let v = &trip.vehicle;
@@ -412,6 +463,9 @@ pub(crate) fn compile(trip: &Trip) -> Result<Instance, CompileError> {
         locs,
         walk_s,
         rate,
+        price_km,
+        fee,
+        has_prices,
         profile,
         has_curves,
         matrix,
@@ -426,16 +480,18 @@ pub(crate) fn compile(trip: &Trip) -> Result<Instance, CompileError> {
         kmax: v.max_range_km,
         kmin: v.reserve_km,
         factor: v.consumption_factor,
-        kwh_per_km: v.consumption_kwh_per_100km / 100.0,
+        kwh_per_km,
         weights: Weights {
             distance: wd,
             time: wt,
             charge: wc,
             epsilon: trip.preferences.epsilon,
+            cost: trip.preferences.cost,
         },
         norm: Normalisers {
             distance_km: 1.0,
             day_minutes: 1.0,
+            money: 1.0,
         },
         bounds: LowerBounds::default(),
         days: sep_count as usize + 1,
@@ -445,6 +501,7 @@ pub(crate) fn compile(trip: &Trip) -> Result<Instance, CompileError> {
     inst.norm = Normalisers {
         distance_km: inst.bounds.distance_km.max(1.0),
         day_minutes: inst.bounds.day_minutes.max(1.0),
+        money: inst.money_scale(),
     };
     Ok(inst)
 }

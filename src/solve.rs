@@ -71,7 +71,9 @@ pub const NORMALISER_FLOOR_SHARE: f64 = 0.10;
 
 /// Compiles a trip and sets the normalisers of DESIGN §5 from its BFD plan:
 /// N = value(BFD) − lower bound, at least 1 km or 1 min and at least 10 % of
-/// the lower bound. Deterministic, the same for every solver.
+/// the lower bound; N_M = what BFD's charging costs (the lower bound on money
+/// is 0), at least 10 % of [`Instance::money_scale`] (docs/normalisers.md).
+/// Deterministic, the same for every solver.
 pub fn prepare(trip: &Trip) -> Result<Instance, CompileError> {
     let mut inst = instance::compile(trip)?;
     let route = bfd::bfd_route(&inst);
@@ -83,6 +85,7 @@ pub fn prepare(trip: &Trip) -> Result<Instance, CompileError> {
         day_minutes: (cost.day_minutes() - inst.bounds.day_minutes)
             .max(1.0)
             .max(NORMALISER_FLOOR_SHARE * inst.bounds.day_minutes),
+        money: cost.money.max(NORMALISER_FLOOR_SHARE * inst.money_scale()),
     };
     Ok(inst)
 }

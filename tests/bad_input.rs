@@ -164,6 +164,13 @@ const CASES: &[(&str, usize, &str, &str, &str)] = &[
         "E011",
         "not a distance ≥ 0",
     ),
+    (
+        "negative-cost",
+        15,
+        "preferences.cost",
+        "E011",
+        "cost = -0.5 is not a number ≥ 0",
+    ),
     ("nan-range", 6, "vehicle.range_km", "E011", "range_km = NaN"),
     (
         "end-before-start",

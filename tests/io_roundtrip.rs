@@ -182,6 +182,7 @@ fn every_field() -> Trip {
             time: 0.7,
             charge: 0.2,
             epsilon: 1e-4,
+            cost: 0.35,
             walk_speed_kmh: 4.2,
             max_walk_m: 750.0,
             backup_buffer_m: 0.0,

@@ -326,7 +326,7 @@ fn assert_verified(trip: &Trip, inst: &Instance, s: &Solution, what: &str) {
     assert!(report.is_ok(), "{what}: {report}");
     // With curves the last round's incumbent may be worse than the best plan
     // of an earlier round, which is then proven by the last round's bound.
-    if s.optimal && !inst.curved() {
+    if s.optimal && !inst.curved() && !inst.prices_matter() {
         let mip_obj: f64 = stat(s, "mip_objective")
             .and_then(|v| v.parse().ok())
             .expect("mip_objective");
@@ -461,6 +461,88 @@ fn with_charging_curves_the_mip_matches_enumeration() {
     }
     assert!(feasible >= 20, "{feasible} feasible");
     assert!(tapered >= 3, "the curve mattered on {tapered} trips only");
+}
+
+/// Prices on every charger of a tiny trip (different per station, so that
+/// typed events choose between prices), a fee on some, and a cost weight.
+fn priced(trip: &mut Trip, seed: u64) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+    for st in &mut trip.stations {
+        st.tariff.price_per_kwh = Some(rng.random_range(0.2..0.9));
+        st.tariff.session_fee = rng.random_bool(0.3).then(|| rng.random_range(0.5..3.0));
+    }
+    for p in &mut trip.places {
+        if let Some(c) = &mut p.charger {
+            c.tariff.price_per_kwh = Some(rng.random_range(0.1..0.4));
+        }
+    }
+    trip.preferences.cost = [0.2, 0.6, 2.0][(seed % 3) as usize];
+}
+
+#[test]
+fn with_prices_and_a_cost_weight_the_mip_matches_enumeration() {
+    let (mut feasible, mut paying, mut cheaper) = (0, 0, 0);
+    for seed in 0..40u64 {
+        let mut trip = tiny(seed);
+        priced(&mut trip, seed);
+        if seed % 2 == 1 {
+            taper(&mut trip);
+        }
+        let inst = prepare(&trip).expect("compiles");
+        let (best, sample) = enumerate(&inst, |_| true);
+        let s = mip(&inst, StopRule::default());
+        let what = format!("tiny {seed} with prices");
+        let Some((f, route)) = best else {
+            assert!(
+                !s.cost.feasible(),
+                "{what}: a plan where enumeration found none"
+            );
+            continue;
+        };
+        feasible += 1;
+        let optimum = evaluate(&inst, &route);
+        paying += usize::from(optimum.money > 0.0);
+        // The same instance without the money term: its optimum pays at
+        // least as much (argmins of g and g + w·M, any tie broken).
+        let mut free = inst.clone();
+        free.weights.cost = 0.0;
+        if let (Some((_, r0)), _) = enumerate(&free, |_| true) {
+            let m0 = evaluate(&inst, &r0).money;
+            assert!(
+                optimum.money <= m0 + 1e-9,
+                "{what}: pays {} with the weight, {m0} without",
+                optimum.money
+            );
+            cheaper += usize::from(optimum.money < m0 - 1e-9);
+        }
+        assert!(s.optimal, "{what}: {:?}", s.stats);
+        assert!(
+            close(s.cost.objective, f, 1e-6),
+            "{what}: MIP {} vs enumeration {f}",
+            s.cost.objective
+        );
+        assert!(
+            s.bound
+                .is_some_and(|b| b <= f + 1e-6 && b >= f - 1e-6 * f.abs().max(1.0)),
+            "{what}: bound {:?} vs {f}",
+            s.bound
+        );
+        assert_verified(&trip, &inst, &s, &what);
+        for r in sample.iter().chain([&route]) {
+            let model = check_plan(&inst, r)
+                .unwrap_or_else(|e| panic!("{what}: model rejects {r:?}: {e:?}"));
+            assert!(
+                close(model, evaluate(&inst, r).objective, 1e-7),
+                "{what}: model f {model}"
+            );
+        }
+    }
+    assert!(feasible >= 20, "{feasible} feasible");
+    assert!(paying >= 5, "the optimum paid on {paying} trips only");
+    assert!(
+        cheaper >= 2,
+        "the weight made {cheaper} optima cheaper only"
+    );
 }
 
 #[test]

@@ -283,12 +283,14 @@ pub fn to_plan(inst: &Instance, route: &[Stop], meta: &PlanMeta) -> PlanJson {
         normalisers: Normalisers {
             distance_km: inst.norm.distance_km,
             day_minutes: inst.norm.day_minutes,
+            money: inst.norm.money,
         },
         weights: Weights {
             distance: w.distance,
             time: w.time,
             charge: w.charge,
             epsilon: w.epsilon,
+            cost: w.cost,
         },
         start: StartJson {
             place: inst.start_place.clone(),

@@ -144,6 +144,7 @@ impl Pass {
         };
         if charging {
             c.charges += 1;
+            c.money += inst.session_cost(loc, gain);
         }
         if w.fixed_rank >= 0 {
             if w.fixed_rank < self.last_fixed {
@@ -194,7 +195,7 @@ impl Pass {
         c.late_s += late;
         c.day_s += a.min(inst.end_latest) - self.reference;
         c.end_range_km = k;
-        c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
+        c.objective = objective(inst, &c);
         let end = Visit {
             arrive: a,
             begin: a,

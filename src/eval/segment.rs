@@ -164,6 +164,9 @@ pub struct Summary {
     pub km: f64,
     /// Charging sessions inside.
     pub charges: u32,
+    /// What they cost, from the potential gains (an estimate: a session
+    /// that fills the battery pays for less).
+    pub money: f64,
     /// Location of the first stop.
     pub first: u32,
     /// Location of the last stop.
@@ -186,6 +189,7 @@ impl Summary {
             },
             km: 0.0,
             charges: 0,
+            money: 0.0,
             first: loc,
             last: loc,
         }
@@ -214,6 +218,7 @@ impl Summary {
             },
             km: 0.0,
             charges: 0,
+            money: 0.0,
             first: loc,
             last: loc,
         }
@@ -274,6 +279,11 @@ impl Summary {
             range: Seg::gaining(inst, g),
             km: 0.0,
             charges: u32::from(charging),
+            money: if charging {
+                inst.session_cost(loc, g.min(inst.kmax - inst.kmin))
+            } else {
+                0.0
+            },
             first: s.loc,
             last: s.loc,
         }
@@ -304,6 +314,7 @@ impl Summary {
             range: a.range.then(leg_km * inst.factor, &b.range),
             km: a.km + leg_km + b.km,
             charges: a.charges + b.charges,
+            money: a.money + b.money,
             first: a.first,
             last: b.last,
         }
@@ -318,12 +329,13 @@ impl Summary {
             day_s,
             end_range_km,
             charges: self.charges,
+            money: self.money,
             late_s: self.time.penalty(0),
             short_km: self.range.penalty(-inst.k0),
             breaks: 0,
             objective: 0.0,
         };
-        c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
+        c.objective = objective(inst, &c);
         c
     }
 }

@@ -206,6 +206,21 @@ fn charging(
         .iter()
         .map(|b| station(trip, b).map_or(b.clone(), |p| format!("{} ({b})", p.name)))
         .collect();
+    let mut description = format!(
+        "Station: {} ({}), {:.0} kW, during \"{name}\".\nExpected range gain: {:.1} km ({:.0} km on arrival → {:.0} km).\nBackups: {}.",
+        st.name,
+        c.station,
+        c.power_kw,
+        c.gain_km,
+        s.range_on_arrival_km,
+        s.range_on_arrival_km + c.gain_km,
+        if backups.is_empty() {
+            "none".to_string()
+        } else {
+            backups.join(", ")
+        }
+    );
+    description.push_str(&cost_line(c));
     out.push(Entry {
         kind: "charging",
         key: s.event.clone(),
@@ -213,17 +228,17 @@ fn charging(
         start: arrive,
         end: depart,
         place: Some(st.clone()),
-        description: format!(
-            "Station: {} ({}), {:.0} kW, during \"{name}\".\nExpected range gain: {:.1} km ({:.0} km on arrival → {:.0} km).\nBackups: {}.",
-            st.name,
-            c.station,
-            c.power_kw,
-            c.gain_km,
-            s.range_on_arrival_km,
-            s.range_on_arrival_km + c.gain_km,
-            if backups.is_empty() { "none".to_string() } else { backups.join(", ") }
-        ),
+        description,
     });
+}
+
+/// "\nCost: 7.20." for a session that costs something, else nothing.
+fn cost_line(c: &ChargeJson) -> String {
+    if c.charging_cost > 0.0 {
+        format!("\nCost: {:.2}.", c.charging_cost)
+    } else {
+        String::new()
+    }
 }
 
 /// The description of an event's entry.
@@ -253,6 +268,7 @@ fn event_text(trip: &Trip, s: &StopJson, st: Option<&Point>) -> String {
                 c.backups.join(", ")
             }
         ));
+        text.push_str(&cost_line(c));
     }
     text
 }

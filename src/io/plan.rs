@@ -58,16 +58,24 @@ pub struct Components {
     pub charging_stops: u32,
 }
 
-/// N_D and N_T of DESIGN §5.
+/// N_D, N_T (DESIGN §5) and N_M (docs/normalisers.md).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Normalisers {
     /// N_D, km.
     pub distance_km: f64,
     /// N_T, minutes.
     pub day_minutes: f64,
+    /// N_M, currency units (absent in plans written before money was planned: 1).
+    #[serde(default = "one")]
+    pub money: f64,
 }
 
-/// The weights w_d, w_t, w_c and ε used in f.
+/// The default of a normaliser that older plans do not carry.
+fn one() -> f64 {
+    1.0
+}
+
+/// The weights w_d, w_t, w_c, ε and w_m used in f.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Weights {
     /// w_d.
@@ -78,6 +86,9 @@ pub struct Weights {
     pub charge: f64,
     /// ε.
     pub epsilon: f64,
+    /// w_m, the weight on what charging costs (absent in older plans: 0).
+    #[serde(default)]
+    pub cost: f64,
 }
 
 /// Leaving the start node.

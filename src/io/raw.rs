@@ -32,6 +32,7 @@ pub(super) struct RawPreferences {
     pub time: Option<f64>,
     pub charge: Option<f64>,
     pub epsilon: Option<f64>,
+    pub cost: Option<f64>,
     pub walk_speed_kmh: Option<f64>,
     pub max_walk_m: Option<f64>,
     pub backup_buffer_m: Option<f64>,

@@ -50,6 +50,9 @@ pub fn to_toml(trip: &Trip) -> String {
     w.kv("time", num(p.time));
     w.kv("charge", num(p.charge));
     w.kv("epsilon", num(p.epsilon));
+    if p.cost != 0.0 {
+        w.kv("cost", num(p.cost));
+    }
     w.kv("walk_speed_kmh", num(p.walk_speed_kmh));
     w.kv("max_walk_m", num(p.max_walk_m));
     w.kv("backup_buffer_m", num(p.backup_buffer_m));

@@ -127,6 +127,9 @@ pub struct Preferences {
     pub charge: f64,
     /// Tie-break weight per charging session, ε.
     pub epsilon: f64,
+    /// Weight on what charging costs, w_m (0: money is not planned for;
+    /// outside the sum-to-1 of the other three, docs/normalisers.md).
+    pub cost: f64,
     /// Walking speed between station and event, km/h.
     pub walk_speed_kmh: f64,
     /// Stations farther than this from an event are not considered, m.
@@ -142,6 +145,7 @@ impl Default for Preferences {
             time: 0.4,
             charge: 0.2,
             epsilon: 0.001,
+            cost: 0.0,
             walk_speed_kmh: 4.5,
             max_walk_m: 600.0,
             backup_buffer_m: 150.0,

@@ -32,6 +32,7 @@ mod ffi;
 mod fixing;
 mod layout;
 mod model;
+mod money;
 mod prep;
 mod prune;
 mod rows;

@@ -136,7 +136,7 @@ pub fn plan_instance(
 }
 
 /// The instance of a trip that differs from `inst`'s only in its weights
-/// (the preferences' distance, time, charge and ε): `inst` with the new
+/// (the preferences' distance, time, charge, ε and cost): `inst` with the new
 /// weights and its normalisers kept, so a slider nudge needs no compile.
 pub fn reweighted(inst: &Instance, trip: &Trip) -> Instance {
     let (distance, time, charge) = trip.preferences.normalised_weights();
@@ -146,6 +146,7 @@ pub fn reweighted(inst: &Instance, trip: &Trip) -> Instance {
         time,
         charge,
         epsilon: trip.preferences.epsilon,
+        cost: trip.preferences.cost,
     };
     out
 }

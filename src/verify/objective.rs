@@ -60,7 +60,10 @@ pub(super) fn check(trip: &Trip, plan: &PlanJson, pass: &Pass, sink: &mut Sink) 
         let (s, r) = (stated.charging_stops, comps.charging_stops);
         wrong("S (charging_stops)", s.to_string(), r.to_string());
     }
-    let f_stated = f(trip, &plan.normalisers, stated);
+    // M: the total charging cost, which is checked stop by stop (each
+    // session's price recomputed from its gain and tariff) and as the sum.
+    let money = plan.charging_cost;
+    let f_stated = f(trip, &plan.normalisers, stated, money);
     if !objective_eq(plan.objective, f_stated) {
         let msg = format!(
             "the objective is {}, but f of the plan's components is {f_stated}",
@@ -93,7 +96,7 @@ pub(super) fn check(trip: &Trip, plan: &PlanJson, pass: &Pass, sink: &mut Sink) 
         day_minutes: comps.day_minutes,
         end_range_km: comps.end_range_km,
         charging_stops: comps.charging_stops,
-        objective: f(trip, &plan.normalisers, &comps),
+        objective: f(trip, &plan.normalisers, &comps, money),
     }
 }
 
@@ -119,10 +122,10 @@ fn day_minutes(pass: &Pass) -> f64 {
     total as f64 / 60.0
 }
 
-/// f = w_d·D/N_D + w_t·T/N_T + w_c·(k_max − K)/(k_max − k_min) + ε·S with
-/// the trip's weights (scaled to sum 1); the charge term is 0 when
-/// k_max ≤ k_min.
-pub(super) fn f(trip: &Trip, n: &Normalisers, c: &Components) -> f64 {
+/// f = w_d·D/N_D + w_t·T/N_T + w_c·(k_max − K)/(k_max − k_min) + ε·S +
+/// w_m·M/N_M with the trip's weights (the first three scaled to sum 1); the
+/// charge term is 0 when k_max ≤ k_min, the money term when w_m = 0.
+pub(super) fn f(trip: &Trip, n: &Normalisers, c: &Components, money: f64) -> f64 {
     let (wd, wt, wc) = trip.preferences.normalised_weights();
     let v = &trip.vehicle;
     let span = v.max_range_km - v.reserve_km;
@@ -135,6 +138,11 @@ pub(super) fn f(trip: &Trip, n: &Normalisers, c: &Components) -> f64 {
         + wt * c.day_minutes / n.day_minutes
         + charge
         + trip.preferences.epsilon * f64::from(c.charging_stops)
+        + if trip.preferences.cost > 0.0 {
+            trip.preferences.cost * money / n.money
+        } else {
+            0.0
+        }
 }
 
 /// The plan's weights are the trip's, scaled to sum 1.
@@ -154,10 +162,19 @@ fn weights(trip: &Trip, plan: &PlanJson, sink: &mut Sink) {
         let msg = format!("epsilon is {}, the trip's is {eps}", w.epsilon);
         sink.push(code::WEIGHTS, None, msg);
     }
+    let cost = trip.preferences.cost;
+    if !close(w.cost, cost) {
+        let msg = format!("the cost weight is {}, the trip's is {cost}", w.cost);
+        sink.push(code::WEIGHTS, None, msg);
+    }
 }
 
-/// N_D and N_T are finite and at least 1 (DESIGN §5).
+/// N_D and N_T are finite and at least 1 (DESIGN §5), N_M finite and > 0.
 fn normalisers(n: &Normalisers, sink: &mut Sink) {
+    if !(n.money.is_finite() && n.money > 0.0) {
+        let msg = format!("N_M is {}; it is finite and above 0", n.money);
+        sink.push(code::NORMALISER, None, msg);
+    }
     for (what, v) in [("N_D", n.distance_km), ("N_T", n.day_minutes)] {
         if !(v.is_finite() && v >= 1.0 - 1e-9) {
             let msg = format!("{what} is {v}; normalisers are finite and at least 1");

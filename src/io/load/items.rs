@@ -349,6 +349,7 @@ fn preferences(p: RawPreferences) -> Preferences {
         time: p.time.unwrap_or(d.time),
         charge: p.charge.unwrap_or(d.charge),
         epsilon: p.epsilon.unwrap_or(d.epsilon),
+        cost: p.cost.unwrap_or(d.cost),
         walk_speed_kmh: p.walk_speed_kmh.unwrap_or(d.walk_speed_kmh),
         max_walk_m: p.max_walk_m.unwrap_or(d.max_walk_m),
         backup_buffer_m: p.backup_buffer_m.unwrap_or(d.backup_buffer_m),

@@ -69,6 +69,7 @@ fn magnitudes(trip: &Trip, found: &mut Found) {
         ("preferences.time", p.time, MAX_FACTOR, ""),
         ("preferences.charge", p.charge, MAX_FACTOR, ""),
         ("preferences.epsilon", p.epsilon, MAX_FACTOR, ""),
+        ("preferences.cost", p.cost, MAX_FACTOR, ""),
         (
             "preferences.walk_speed_kmh",
             p.walk_speed_kmh,

@@ -195,6 +195,14 @@ fn preferences(trip: &Trip, found: &mut Found) {
             "write a small weight ≥ 0, e.g. 0.001",
         );
     }
+    if !(p.cost.is_finite() && p.cost >= 0.0) {
+        found.error(
+            "preferences.cost",
+            "E011",
+            format!("cost = {} is not a number ≥ 0", p.cost),
+            "write a weight ≥ 0 for what charging costs, e.g. 0.2 (0: money is ignored)",
+        );
+    }
     if !(p.walk_speed_kmh.is_finite() && p.walk_speed_kmh > 0.0) {
         found.error(
             "preferences.walk_speed_kmh",

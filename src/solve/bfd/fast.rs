@@ -218,17 +218,21 @@ impl Cache {
         let o = &self.states[i];
         let tot = &self.cost;
         let (now, was) = (&st.tot, &o.tot);
-        let (end_range_km, short_km) = if !inst.curved() {
+        let money_rest = now.money + (tot.money - was.money);
+        // The summaries carry the range, not the price of each session's
+        // gain: with prices, a different range on arrival is replayed.
+        let (end_range_km, short_km, money) = if !inst.curved() && !inst.has_prices {
             let x = -st.k + self.legs[i].0 * inst.factor;
             let seg = &self.segs[i];
-            (-seg.f.at(x), now.short_km + seg.penalty(x))
+            (-seg.f.at(x), now.short_km + seg.penalty(x), money_rest)
         } else if st.k.to_bits() == o.k.to_bits() {
             (
                 tot.end_range_km,
                 now.short_km + (tot.short_km - was.short_km),
+                money_rest,
             )
         } else {
-            self.replay_range(inst, route, st.k, now.short_km, i)
+            self.replay_range(inst, route, (st.k, now.short_km, now.money), i)
         };
         let mut c = Cost {
             distance_km: now.distance_km + (tot.distance_km - was.distance_km),
@@ -238,26 +242,28 @@ impl Cache {
             late_s: now.late_s + (tot.late_s - was.late_s),
             short_km,
             breaks: now.breaks + (tot.breaks - was.breaks),
+            money,
             objective: 0.0,
         };
-        c.objective = objective(inst, c.distance_km, c.day_s, c.end_range_km, c.charges);
+        c.objective = objective(inst, &c);
         c
     }
 }
 
 impl Cache {
-    /// With charging curves the gain depends on the range on arrival, so the
-    /// range summaries are not exact: the range from stop `i` on is replayed
+    /// With charging curves the gain depends on the range on arrival, and
+    /// with prices so does what a session costs, so the range summaries are
+    /// not exact: the range from stop `i` on is replayed
     /// with the cached times (the forward pass's own arithmetic, in its order).
-    /// Returns the range at the end and the total shortfall.
+    /// Starts from the range, shortfall and money so far; returns the range
+    /// at the end, the total shortfall and the total money.
     fn replay_range(
         &self,
         inst: &Instance,
         route: &[Stop],
-        mut k: f64,
-        mut short: f64,
+        (mut k, mut short, mut money): (f64, f64, f64),
         i: usize,
-    ) -> (f64, f64) {
+    ) -> (f64, f64, f64) {
         let n = route.len();
         for (j, leg) in self.legs.iter().enumerate().take(n + 1).skip(i) {
             k -= leg.0 * inst.factor;
@@ -269,11 +275,13 @@ impl Cache {
                 let (s, v) = (&route[j], &self.seen[j]);
                 let loc = s.loc as usize;
                 if s.charge && inst.rate[loc] > 0.0 {
-                    k += inst.gain(loc, k, v.depart - v.arrive);
+                    let gain = inst.gain(loc, k, v.depart - v.arrive);
+                    money += inst.session_cost(loc, gain);
+                    k += gain;
                 }
             }
         }
-        (k, short)
+        (k, short, money)
     }
 }
 

@@ -60,6 +60,10 @@ pub(crate) enum Tag {
     GainRate(usize),
     /// Gain within a tangent cut of the charging curve (node).
     GainCurve(usize),
+    /// A node's own gain only when it charges (node; with prices).
+    GainNode(usize),
+    /// The event's gain is the sum of its nodes' (event; with prices).
+    GainSplit(usize),
     /// Not this route with these charge flags again (its true gain is lower; docs/mip.md).
     NoGood,
     /// Order variables along a drive (arc).
@@ -117,6 +121,9 @@ pub(crate) struct Cols {
     pub p: Vec<Option<usize>>,
     /// Per event that may charge at several nodes: the walk one way, minutes.
     pub t: Vec<Option<usize>>,
+    /// Per node: range gained there, km (only where an event's charging
+    /// nodes differ in price; `money`).
+    pub g: Vec<Option<usize>>,
 }
 
 /// The built model.
@@ -167,7 +174,7 @@ pub(crate) fn min(s: Secs) -> f64 {
 pub(super) const M_TOL: f64 = 1e-9;
 
 impl Model {
-    fn add_col(&mut self, lo: f64, hi: f64, integer: bool, cost: f64) -> usize {
+    pub(super) fn add_col(&mut self, lo: f64, hi: f64, integer: bool, cost: f64) -> usize {
         self.cols.push(Col {
             lo,
             hi: hi.max(lo),
@@ -319,6 +326,7 @@ pub(crate) fn build(inst: &Instance, p: &Prep) -> Model {
     rows::range_rows(&mut m, inst, p, charging);
     rows::order_rows(&mut m, inst, p);
     rows::aggregate_rows(&mut m, inst, p);
+    super::money::add(&mut m, inst, p);
     m
 }
 

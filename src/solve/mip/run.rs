@@ -139,11 +139,13 @@ pub(crate) fn run(
         ) else {
             return out;
         };
-        if !inst.curved() {
+        if !inst.curved() && !inst.prices_matter() {
             return out;
         }
-        // With charging curves the model's gains are an upper bound: the
-        // incumbent is proven only when the evaluator reaches its value.
+        // With charging curves the model's gains are an upper bound, and
+        // with prices it may charge less than the whole stay (which the
+        // evaluator does not): the incumbent is proven only when the
+        // evaluator reaches its value.
         match curve_round(inst, &p, &mut m, &x, &mut out) {
             Some(()) if rounds < CURVE_ROUNDS => rounds += 1,
             _ => return out,
@@ -344,7 +346,7 @@ fn adopt(inst: &Instance, p: &Prep, m: &Model, x: &[f64], out: &mut MipOutcome) 
         return;
     };
     let cost = evaluate(inst, &route);
-    if !cost.feasible() && inst.curved() {
+    if !cost.feasible() && (inst.curved() || inst.prices_matter()) {
         // Expected with charging curves: `curve_round` re-plans and decides.
         return;
     }

@@ -55,6 +55,9 @@ pub(crate) fn point(
         if let Some(r) = m.idx.r[u] {
             x[r] = if charging { 1.0 } else { 0.0 };
         }
+        if let (Some(g), true) = (m.idx.g.get(u).copied().flatten(), charging) {
+            x[g] = v.gain_km;
+        }
         x[m.idx.a[i]] = min(v.arrive);
         if let Some(b) = m.idx.b[i] {
             x[b] = min(v.begin);

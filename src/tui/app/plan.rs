@@ -81,6 +81,7 @@ fn same_but_weights(a: &Trip, b: &Trip) -> bool {
     a.preferences.time = p.time;
     a.preferences.charge = p.charge;
     a.preferences.epsilon = p.epsilon;
+    a.preferences.cost = p.cost;
     a == *b
 }
 

@@ -197,6 +197,12 @@ pub fn trip_form(trip: &Trip) -> Form {
             p.epsilon.to_string(),
             "tie-break weight ε per charging stop",
         ),
+        Field::text(
+            "preferences.cost",
+            "weight on money",
+            p.cost.to_string(),
+            "what charging costs, beside the three weights (0: ignored)",
+        ),
     ];
     Form::new(FormKind::Trip, "Trip: name, start and end", fields)
 }
@@ -238,6 +244,7 @@ pub fn build_trip(form: &Form, trip: &Trip) -> Result<Trip, Vec<(usize, String)>
                         "preferences.max_walk_m" => p.max_walk_m = x,
                         "preferences.backup_buffer_m" => p.backup_buffer_m = x,
                         "preferences.epsilon" => p.epsilon = x,
+                        "preferences.cost" => p.cost = x,
                         _ => {}
                     }
                     Ok(())
