@@ -126,11 +126,20 @@ pub(crate) fn run(
         if cancel.load(Ordering::Relaxed) || left.is_some_and(|l| l.is_zero()) {
             return out;
         }
+        // The node limit is for the whole call, over all rounds.
+        let mut round = opts.clone();
+        if let Some(n) = opts.node_limit {
+            let rest = n.saturating_sub(out.nodes);
+            if rounds > 0 && rest == 0 {
+                return out;
+            }
+            round.node_limit = Some(rest.max(1));
+        }
         let Some(x) = solve_round(
             inst,
             &p,
             &m,
-            opts,
+            &round,
             left,
             start_point.take(),
             &watch,
@@ -146,8 +155,11 @@ pub(crate) fn run(
         // with prices it may charge less than the whole stay (which the
         // evaluator does not): the incumbent is proven only when the
         // evaluator reaches its value.
+        // A partial solve (ALNS's exact repair) keeps its one round: the
+        // better of the incumbent's flags and the greedy planner's.
+        let limit = if restrict.is_some() { 0 } else { CURVE_ROUNDS };
         match curve_round(inst, &p, &mut m, &x, &mut out) {
-            Some(()) if rounds < CURVE_ROUNDS => rounds += 1,
+            Some(()) if rounds < limit => rounds += 1,
             _ => return out,
         }
     }
