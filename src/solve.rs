@@ -13,6 +13,7 @@ pub mod bfd;
 mod context;
 pub mod diagnose;
 pub mod hybrid;
+pub mod ils;
 pub mod mip;
 pub mod moves;
 pub mod pipeline;

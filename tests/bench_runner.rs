@@ -165,6 +165,8 @@ fn tsptw_bfd_distance_is_the_tour_length() {
 #[test]
 fn tsptw_run_reports_gaps() {
     let config = TsptwConfig {
+        peer: None,
+        min_nodes: None,
         dir: tsptw_dir(),
         sets: vec!["dumas".into()],
         max_nodes: Some(21),

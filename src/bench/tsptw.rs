@@ -10,6 +10,8 @@
 //! evplan's driven distance on such a trip is the closed tour's length, the
 //! benchmark's objective (waiting is free, arrival by the latest time).
 
+pub mod peer;
+
 use std::path::{Path, PathBuf};
 
 use chrono::{NaiveDate, NaiveDateTime, TimeDelta};

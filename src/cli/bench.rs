@@ -10,6 +10,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::bench::chart::{self, ChartSpec, Series};
 use crate::bench::runner::tsptw_run::{self, TsptwConfig, TsptwRecord};
+use crate::bench::tsptw::peer::Peer;
 use crate::bench::runner::{self, BenchConfig, EXPERIMENTS, SolverSpec, Stats};
 use crate::solve::{Patience, StopRule, registry};
 
@@ -70,12 +71,25 @@ pub struct BenchArgs {
     /// With --tsptw: the sets, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "dumas")]
     pub sets: Vec<String>,
+    /// With --tsptw: only instances with at least this many nodes (depot included).
+    #[arg(long)]
+    pub min_nodes: Option<usize>,
     /// With --tsptw: only instances with at most this many nodes (depot included).
     #[arg(long)]
     pub max_nodes: Option<usize>,
     /// With --tsptw: only the first K instances of each class (n20w40, ...).
     #[arg(long)]
     pub per_class: Option<usize>,
+    /// With --tsptw: the Python interpreter with PyVRP for the side-by-side peer run
+    /// (default `$EVPLAN_PYVRP_PYTHON`, else `.tools/pyvrp/bin/python`); used when found.
+    #[arg(long)]
+    pub peer_python: Option<PathBuf>,
+    /// With --tsptw: the peer's driver script (default `scripts/pyvrp-tsptw.py`).
+    #[arg(long)]
+    pub peer_script: Option<PathBuf>,
+    /// With --tsptw: do not run the peer even when one is found.
+    #[arg(long)]
+    pub no_peer: bool,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
@@ -278,15 +292,44 @@ fn table(stats: &[Stats]) -> String {
 
 /// The TSPTW instances.
 fn bench_tsptw(args: &BenchArgs, dir: PathBuf, solvers: Vec<SolverSpec>, stop: StopRule) -> i32 {
+    let peer = if args.no_peer {
+        None
+    } else {
+        match Peer::find(args.peer_python.as_deref(), args.peer_script.as_deref()) {
+            Ok(p) if stop.time_limit.is_some() => {
+                eprintln!(
+                    "peer: {} ({}); instances run one at a time, evplan then the peer",
+                    p.label,
+                    p.python.display()
+                );
+                Some(p)
+            }
+            Ok(_) => {
+                eprintln!("note: no peer run: the peer needs --time-limit");
+                None
+            }
+            Err(why) => {
+                eprintln!("note: no peer run: {why}");
+                None
+            }
+        }
+    };
+    let threads = if peer.is_some() {
+        Some(args.threads.unwrap_or(1))
+    } else {
+        args.threads
+    };
     let config = TsptwConfig {
+        peer,
         dir,
         sets: args.sets.clone(),
+        min_nodes: args.min_nodes,
         max_nodes: args.max_nodes,
         per_class: args.per_class,
         solvers,
         stop,
         seed: args.seed,
-        threads: args.threads,
+        threads,
         timings: !args.no_timings,
     };
     let count = match tsptw_run::select(&config) {
@@ -331,6 +374,7 @@ fn bench_tsptw(args: &BenchArgs, dir: PathBuf, solvers: Vec<SolverSpec>, stop: S
         }
     }
     print!("{}", summary.replace(',', "\t"));
+    print!("\n{}", tsptw_run::tsptw_set_table(&records));
     let failures: usize = records.iter().map(|r| r.verify_violations).sum();
     let mismatched = records
         .iter()

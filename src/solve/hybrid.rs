@@ -77,8 +77,11 @@ pub struct HybridParams {
     pub aco_s_per_event: f64,
     /// Paper rule: ACO needs at least this many iterations, else ALNS.
     pub aco_min_iterations: u64,
-    /// Anytime: share of the heuristic budget for ALNS (the rest is TS).
+    /// Anytime: share of the heuristic budget for ALNS (the rest is split
+    /// evenly among the other phases of [`HybridParams::polish`]).
     pub alns_share: f64,
+    /// Anytime: the heuristic phases after ALNS, in order (default ILS).
+    pub polish: Polish,
     /// Anytime: the MIP runs on trips of at most this many events.
     pub mip_max_events: usize,
     /// Anytime: share of the whole budget the MIP gets.
@@ -92,6 +95,7 @@ impl Default for HybridParams {
             aco_s_per_event: 0.05,
             aco_min_iterations: 200,
             alns_share: 0.6,
+            polish: Polish::default(),
             mip_max_events: 20,
             mip_share: 0.5,
         }
@@ -166,6 +170,7 @@ enum Method {
     Tabu,
     Alns,
     Aco,
+    Ils,
     Mip,
 }
 
@@ -175,8 +180,56 @@ impl Method {
             Method::Tabu => "tabu",
             Method::Alns => "alns",
             Method::Aco => "aco",
+            Method::Ils => "ils",
             Method::Mip => "mip",
         }
+    }
+}
+
+/// The anytime policy's heuristic phases after ALNS.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Polish {
+    /// Tabu search (the sequence before the iterated local search existed).
+    Tabu,
+    /// The iterated local search (the default).
+    #[default]
+    Ils,
+    /// The iterated local search, then tabu search.
+    IlsTabu,
+    /// No ALNS phase: the iterated local search takes the whole heuristic budget.
+    IlsOnly,
+}
+
+impl Polish {
+    /// Its written form: `tabu`, `ils`, `ils+tabu`, `ils-only`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Polish::Tabu => "tabu",
+            Polish::Ils => "ils",
+            Polish::IlsTabu => "ils+tabu",
+            Polish::IlsOnly => "ils-only",
+        }
+    }
+
+    /// The sequence of this written form.
+    pub fn parse(text: &str) -> Option<Polish> {
+        [Polish::Tabu, Polish::Ils, Polish::IlsTabu, Polish::IlsOnly]
+            .into_iter()
+            .find(|p| p.name() == text)
+    }
+
+    /// The heuristic phases with their shares of the heuristic budget.
+    fn phases(self, alns_share: f64) -> Vec<(Method, f64)> {
+        let after: &[Method] = match self {
+            Polish::Tabu => &[Method::Tabu],
+            Polish::Ils => &[Method::Ils],
+            Polish::IlsTabu => &[Method::Ils, Method::Tabu],
+            Polish::IlsOnly => return vec![(Method::Ils, 1.0)],
+        };
+        let rest = (1.0 - alns_share) / after.len() as f64;
+        std::iter::once((Method::Alns, alns_share))
+            .chain(after.iter().map(|&m| (m, rest)))
+            .collect()
     }
 }
 
@@ -326,13 +379,12 @@ impl Hybrid {
         };
         let mip = n <= most;
         let heuristic = if mip { 1.0 - p.mip_share } else { 1.0 };
-        let mut plan = vec![
-            (Method::Alns, budget.share(heuristic * p.alns_share, None)),
-            (
-                Method::Tabu,
-                budget.share(heuristic * (1.0 - p.alns_share), None),
-            ),
-        ];
+        let mut plan: Vec<(Method, StopRule)> = p
+            .polish
+            .phases(p.alns_share)
+            .into_iter()
+            .map(|(m, share)| (m, budget.share(heuristic * share, None)))
+            .collect();
         if mip {
             plan.push((Method::Mip, budget.share(p.mip_share, None)));
         }

@@ -98,6 +98,13 @@ pub const SOLVERS: &[Entry] = &[
         build: params::build_tabu,
     },
     Entry {
+        name: "ils",
+        label: "ILS",
+        about: "iterated local search: granular moves, penalised time warp, late acceptance",
+        params: &["k", "perturb", "history", "target", "restart"],
+        build: params::build_ils,
+    },
+    Entry {
         name: "alns",
         label: "ALNS",
         about: "adaptive large neighbourhood search",
@@ -127,6 +134,7 @@ pub const SOLVERS: &[Entry] = &[
         params: &[
             "policy",
             "alns_share",
+            "polish",
             "mip_max",
             "mip_share",
             "aco_s",

@@ -15,7 +15,9 @@ use rayon::prelude::*;
 
 use super::csv::{field, num};
 use super::{BenchError, SolverSpec, run_one};
-use crate::bench::tsptw::{BestKnown, Tsptw, instance_files, node_of, read_best_known};
+use crate::bench::tsptw::peer::{Peer, PeerTour};
+use crate::bench::tsptw::{BestKnown, Tsptw, customer_id, instance_files, node_of, read_best_known};
+use crate::eval::{PlanMeta, Stop, to_plan};
 use crate::solve::{self, StopRule};
 
 /// The four sets, in the order of the README.
@@ -28,6 +30,8 @@ pub struct TsptwConfig {
     pub dir: PathBuf,
     /// The sets to run (names of [`SETS`]).
     pub sets: Vec<String>,
+    /// Only instances with at least this many nodes (depot included).
+    pub min_nodes: Option<usize>,
     /// Only instances with at most this many nodes (depot included).
     pub max_nodes: Option<usize>,
     /// Only the first this many instances of each class (`n20w40`, ...).
@@ -42,6 +46,8 @@ pub struct TsptwConfig {
     pub threads: Option<usize>,
     /// Keep wall times (`false`: blanks).
     pub timings: bool,
+    /// A peer solver run after evplan's on every instance, with the same time limit.
+    pub peer: Option<Peer>,
 }
 
 /// One solver on one instance.
@@ -107,7 +113,9 @@ pub fn select(config: &TsptwConfig) -> Result<Vec<(String, PathBuf, BestKnown)>,
             let Some(b) = known.get(&(set.as_str(), name.as_str())) else {
                 continue;
             };
-            if config.max_nodes.is_some_and(|m| b.nodes > m) {
+            if config.max_nodes.is_some_and(|m| b.nodes > m)
+                || config.min_nodes.is_some_and(|m| b.nodes < m)
+            {
                 continue;
             }
             let count = per_class.entry(class_of(&name).to_string()).or_default();
@@ -162,7 +170,7 @@ fn run_instance(
         Ok(i) => i,
         Err(e) => return failed(format!("trip does not compile: {e}")),
     };
-    config
+    let mut records: Vec<TsptwRecord> = config
         .solvers
         .iter()
         .map(|spec| {
@@ -195,7 +203,92 @@ fn run_instance(
                 },
             }
         })
-        .collect()
+        .collect();
+    if let (Some(peer), Some(limit)) = (&config.peer, config.stop.time_limit) {
+        let record = TsptwRecord {
+            solver: peer.label.clone(),
+            ..base(&config.solvers[0])
+        };
+        records.push(
+            match peer.run(file, limit.as_secs_f64(), config.seed) {
+                Ok(tour) => score_peer(&trip, &inst, &tsptw, &tour, config, record),
+                Err(e) => TsptwRecord {
+                    error: Some(e),
+                    ..record
+                },
+            },
+        );
+    }
+    records
+}
+
+/// The record of a peer's tour, scored by evplan: the tour becomes a route,
+/// its plan is evaluated and verified like a solver's.
+fn score_peer(
+    trip: &crate::model::Trip,
+    inst: &crate::instance::Instance,
+    tsptw: &Tsptw,
+    tour: &PeerTour,
+    config: &TsptwConfig,
+    record: TsptwRecord,
+) -> TsptwRecord {
+    let index: HashMap<&str, usize> = inst
+        .events
+        .iter()
+        .enumerate()
+        .map(|(k, e)| (e.id.as_str(), k))
+        .collect();
+    let mut seen = vec![false; inst.n()];
+    let mut route = Vec::with_capacity(tour.order.len());
+    for &node in &tour.order {
+        let ev = index.get(customer_id(node).as_str()).copied();
+        match ev.filter(|&k| !seen[k]) {
+            Some(k) => {
+                seen[k] = true;
+                route.push(Stop::new(k, inst.events[k].cands[0]));
+            }
+            None => {
+                return TsptwRecord {
+                    error: Some(format!("peer tour: node {} unknown or repeated", node + 1)),
+                    ..record
+                };
+            }
+        }
+    }
+    if route.len() != inst.n() {
+        return TsptwRecord {
+            error: Some(format!(
+                "peer tour visits {} of {} customers",
+                route.len(),
+                inst.n()
+            )),
+            ..record
+        };
+    }
+    let meta = PlanMeta {
+        solver: record.solver.clone(),
+        optimal: false,
+        bound: None,
+        seed: config.seed,
+        iterations: 0,
+        wall_s: tour.wall_s,
+    };
+    let plan = to_plan(inst, &route, &meta);
+    let feasible = plan.status != "infeasible";
+    let tour_length = tsptw.tour_length(&tour.order);
+    TsptwRecord {
+        status: plan.status.clone(),
+        distance: plan.components.distance_km,
+        tour_length,
+        gap: feasible.then(|| tour_length / record.best_known - 1.0),
+        verify_violations: if feasible {
+            crate::verify::verify(trip, &plan).violations.len()
+        } else {
+            0
+        },
+        wall_s: Some(tour.wall_s).filter(|_| config.timings),
+        ..record
+    }
 }
 
 /// Runs the TSPTW benchmark; `tick` is called once per finished instance.
@@ -305,6 +398,60 @@ pub fn tsptw_summary_csv(records: &[TsptwRecord]) -> String {
             num(Some(at_best), 4),
             num(walls.map(|w| w.iter().sum::<f64>() / n), 4),
             g.iter().map(|r| r.verify_violations).sum::<usize>(),
+        );
+    }
+    s
+}
+
+/// Per set × solver, a text table: instances, feasible, mean and median gap
+/// (%) over the feasible plans, at the best known, verifier failures, mean
+/// wall seconds. The solvers (and a peer) of one set stand side by side.
+pub fn tsptw_set_table(records: &[TsptwRecord]) -> String {
+    let mut keys: Vec<(String, String)> = Vec::new();
+    for r in records {
+        let k = (r.set.clone(), r.solver.clone());
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    let set_rank = |s: &str| SETS.iter().position(|x| *x == s).unwrap_or(SETS.len());
+    keys.sort_by_key(|k| set_rank(&k.0));
+    let mut s = format!(
+        "{:<16} {:<24} {:>5} {:>9} {:>9} {:>9} {:>8} {:>6} {:>7}\n",
+        "set", "solver", "inst", "feasible", "mean gap%", "med gap%", "at best", "verify", "wall s"
+    );
+    for (set, solver) in keys {
+        let g: Vec<&TsptwRecord> = records
+            .iter()
+            .filter(|r| r.set == set && r.solver == solver)
+            .collect();
+        let mut gaps: Vec<f64> = g.iter().filter_map(|r| r.gap).map(|x| 100.0 * x).collect();
+        gaps.sort_by(f64::total_cmp);
+        let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.3}"));
+        let mean = (!gaps.is_empty()).then(|| gaps.iter().sum::<f64>() / gaps.len() as f64);
+        let median = (!gaps.is_empty()).then(|| {
+            let m = gaps.len() / 2;
+            if gaps.len() % 2 == 1 {
+                gaps[m]
+            } else {
+                0.5 * (gaps[m - 1] + gaps[m])
+            }
+        });
+        let at_best = gaps.iter().filter(|&&x| x <= 1e-7).count();
+        let walls: Vec<f64> = g.iter().filter_map(|r| r.wall_s).collect();
+        let wall = (!walls.is_empty()).then(|| walls.iter().sum::<f64>() / walls.len() as f64);
+        let _ = writeln!(
+            s,
+            "{:<16} {:<24} {:>5} {:>9} {:>9} {:>9} {:>8} {:>6} {:>7}",
+            set,
+            solver,
+            g.len(),
+            format!("{}/{}", gaps.len(), g.len()),
+            show(mean),
+            show(median),
+            at_best,
+            g.iter().map(|r| r.verify_violations).sum::<usize>(),
+            show(wall),
         );
     }
     s

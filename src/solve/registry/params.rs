@@ -168,11 +168,11 @@ pub(super) fn build_aco(own: &[(String, String)]) -> Result<Built, ParamError> {
     Ok(Box::new(Aco { params: p }))
 }
 
-/// The hybrid `auto`: `policy` = `paper` or `anytime`; `alns_share`,
+/// The hybrid `auto`: `policy` = `paper` or `anytime`; `alns_share`, `polish`,
 /// `mip_max` (events), `mip_share`, `aco_s` (seconds per event),
 /// `aco_min` (iterations).
 pub(super) fn build_auto(own: &[(String, String)]) -> Result<Built, ParamError> {
-    use crate::solve::hybrid::{Hybrid, HybridParams, Policy};
+    use crate::solve::hybrid::{Hybrid, HybridParams, Policy, Polish};
     let mut p = HybridParams::default();
     for (key, value) in own {
         match key.as_str() {
@@ -184,6 +184,10 @@ pub(super) fn build_auto(own: &[(String, String)]) -> Result<Built, ParamError> 
                 }
             }
             "alns_share" => p.alns_share = number(key, value, "a share between 0 and 1")?,
+            "polish" => {
+                p.polish = Polish::parse(value)
+                    .ok_or_else(|| bad(key, value, "tabu, ils, ils+tabu or ils-only"))?
+            }
             "mip_max" => p.mip_max_events = number(key, value, "a whole number of events")?,
             "mip_share" => p.mip_share = number(key, value, "a share between 0 and 1")?,
             "aco_s" => p.aco_s_per_event = number(key, value, "seconds per event")?,
@@ -194,6 +198,7 @@ pub(super) fn build_auto(own: &[(String, String)]) -> Result<Built, ParamError> 
                     &[
                         "policy",
                         "alns_share",
+                        "polish",
                         "mip_max",
                         "mip_share",
                         "aco_s",
@@ -209,4 +214,31 @@ pub(super) fn build_auto(own: &[(String, String)]) -> Result<Built, ParamError> 
         }
     }
     Ok(Box::new(Hybrid { params: p }))
+}
+
+/// Iterated local search: `k` neighbours, `perturb` most stops removed,
+/// `history` late-acceptance length, `target` share on time, `restart` iterations.
+pub(super) fn build_ils(own: &[(String, String)]) -> Result<Built, ParamError> {
+    use crate::solve::ils::{Ils, IlsParams};
+    const KNOWN: &[&str] = &["k", "perturb", "history", "target", "restart"];
+    let mut p = IlsParams::default();
+    for (key, value) in own {
+        let count = || number::<usize>(key, value, "a whole number ≥ 1").and_then(|v| {
+            if v >= 1 { Ok(v) } else { Err(bad(key, value, "a whole number ≥ 1")) }
+        });
+        match key.as_str() {
+            "k" => p.neighbours = count()?,
+            "perturb" => p.max_perturb = count()?,
+            "history" => p.history = count()?,
+            "restart" => p.restart_after = count()? as u64,
+            "target" => {
+                p.target_feasible = number(key, value, "a share between 0 and 1")?;
+                if !(0.0..=1.0).contains(&p.target_feasible) {
+                    return Err(bad(key, value, "a share between 0 and 1"));
+                }
+            }
+            _ => return Err(unknown(key, KNOWN)),
+        }
+    }
+    Ok(Box::new(Ils { params: p }))
 }
