@@ -10,8 +10,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::bench::chart::{self, ChartSpec, Series};
 use crate::bench::runner::tsptw_run::{self, TsptwConfig, TsptwRecord};
-use crate::bench::tsptw::peer::Peer;
 use crate::bench::runner::{self, BenchConfig, EXPERIMENTS, SolverSpec, Stats};
+use crate::bench::tsptw::peer::Peer;
 use crate::solve::{Patience, StopRule, registry};
 
 /// Options of `evplan bench`.

@@ -80,7 +80,7 @@ pub struct HybridParams {
     /// Anytime: share of the heuristic budget for ALNS (the rest is split
     /// evenly among the other phases of [`HybridParams::polish`]).
     pub alns_share: f64,
-    /// Anytime: the heuristic phases after ALNS, in order (default ILS).
+    /// Anytime: the heuristic phases after ALNS, in order.
     pub polish: Polish,
     /// Anytime: the MIP runs on trips of at most this many events.
     pub mip_max_events: usize,
@@ -189,10 +189,10 @@ impl Method {
 /// The anytime policy's heuristic phases after ALNS.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Polish {
-    /// Tabu search (the sequence before the iterated local search existed).
-    Tabu,
-    /// The iterated local search (the default).
+    /// Tabu search.
     #[default]
+    Tabu,
+    /// The iterated local search.
     Ils,
     /// The iterated local search, then tabu search.
     IlsTabu,

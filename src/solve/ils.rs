@@ -38,9 +38,9 @@ pub use sums::Sums;
 /// Parameters of the iterated local search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IlsParams {
-    /// Neighbours per event in the granular neighbourhood (default 40).
+    /// Neighbours per event in the granular neighbourhood (default 8).
     pub neighbours: usize,
-    /// Most stops removed by one perturbation (default 25; at least 1).
+    /// Most stops removed by one perturbation (default 8; at least 1).
     pub max_perturb: usize,
     /// Late-acceptance history length (default 300).
     pub history: usize,
@@ -53,8 +53,8 @@ pub struct IlsParams {
 impl Default for IlsParams {
     fn default() -> Self {
         IlsParams {
-            neighbours: 40,
-            max_perturb: 25,
+            neighbours: 8,
+            max_perturb: 8,
             history: 300,
             target_feasible: 0.65,
             restart_after: 20_000,
@@ -217,7 +217,14 @@ impl Ils {
                 sums.replace(current.clone());
             }
             let moved = perturb(&mut sums, &neigh, p.max_perturb, lambda, &mut ctx.rng);
-            descend(&mut sums, &neigh, lambda, &mut ctx.rng, &mut stats, Some(&moved));
+            descend(
+                &mut sums,
+                &neigh,
+                lambda,
+                &mut ctx.rng,
+                &mut stats,
+                Some(&moved),
+            );
             let mut cand = sums.route().to_vec();
             let mut cost = sums.cost();
             if cost.short_km > KM_EPS {

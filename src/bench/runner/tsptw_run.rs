@@ -16,7 +16,9 @@ use rayon::prelude::*;
 use super::csv::{field, num};
 use super::{BenchError, SolverSpec, run_one};
 use crate::bench::tsptw::peer::{Peer, PeerTour};
-use crate::bench::tsptw::{BestKnown, Tsptw, customer_id, instance_files, node_of, read_best_known};
+use crate::bench::tsptw::{
+    BestKnown, Tsptw, customer_id, instance_files, node_of, read_best_known,
+};
 use crate::eval::{PlanMeta, Stop, to_plan};
 use crate::solve::{self, StopRule};
 
@@ -209,15 +211,13 @@ fn run_instance(
             solver: peer.label.clone(),
             ..base(&config.solvers[0])
         };
-        records.push(
-            match peer.run(file, limit.as_secs_f64(), config.seed) {
-                Ok(tour) => score_peer(&trip, &inst, &tsptw, &tour, config, record),
-                Err(e) => TsptwRecord {
-                    error: Some(e),
-                    ..record
-                },
+        records.push(match peer.run(file, limit.as_secs_f64(), config.seed) {
+            Ok(tour) => score_peer(&trip, &inst, &tsptw, &tour, config, record),
+            Err(e) => TsptwRecord {
+                error: Some(e),
+                ..record
             },
-        );
+        });
     }
     records
 }

@@ -139,8 +139,8 @@ mod tests {
 
     #[test]
     fn reads_the_scripts_output() {
-        let t = parse_output("solver pyvrp 0.14.1\nfeasible yes\ncost 11\ntour 3 2\n")
-            .expect("parses");
+        let t =
+            parse_output("solver pyvrp 0.14.1\nfeasible yes\ncost 11\ntour 3 2\n").expect("parses");
         assert_eq!(t.order, vec![2, 1]);
         assert!(t.claimed_feasible);
         assert_eq!(t.claimed_cost, 11.0);

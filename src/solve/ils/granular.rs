@@ -40,7 +40,8 @@ pub fn neighbours(inst: &Instance, route: &[Stop], k: usize) -> Vec<Vec<u32>> {
     for &a in &flexible {
         scored.clear();
         for &b in flexible.iter().filter(|&&b| b != a) {
-            let p = proximity(inst, a, loc[a], b, loc[b]).min(proximity(inst, b, loc[b], a, loc[a]));
+            let p =
+                proximity(inst, a, loc[a], b, loc[b]).min(proximity(inst, b, loc[b], a, loc[a]));
             scored.push((p, b));
         }
         let take = k.min(scored.len());

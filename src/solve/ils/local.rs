@@ -275,11 +275,8 @@ pub fn descend<R: Rng>(
                         i,
                         j,
                     ]);
-                    let old: Vec<u32> = touched
-                        .iter()
-                        .flatten()
-                        .map(|&p| s.route()[p].ev)
-                        .collect();
+                    let old: Vec<u32> =
+                        touched.iter().flatten().map(|&p| s.route()[p].ev).collect();
                     s.replace(route);
                     current = penalised(&whole(s).cost(inst), lambda);
                     stats.applied += 1;

@@ -52,11 +52,22 @@ fn pieces_in_either_direction_match_a_fold() {
                 // The clock is integer and exact; the km and the range add
                 // up in another order, so only to rounding.
                 assert_eq!((got.time, got.close), (want.time, want.close), "{a}..{b}");
-                assert_eq!((got.first, got.last, got.charges), (want.first, want.last, want.charges));
+                assert_eq!(
+                    (got.first, got.last, got.charges),
+                    (want.first, want.last, want.charges)
+                );
                 assert!((got.km - want.km).abs() < 1e-9, "{a}..{b}");
                 let (gr, wr) = (got.range, want.range);
-                for (x, y) in [(gr.f.lo, wr.f.lo), (gr.f.hi, wr.f.hi), (gr.f.d, wr.f.d), (gr.pen, wr.pen)] {
-                    assert!((x - y).abs() < 1e-9 * (1.0 + y.abs()), "{a}..{b}: {x} vs {y}");
+                for (x, y) in [
+                    (gr.f.lo, wr.f.lo),
+                    (gr.f.hi, wr.f.hi),
+                    (gr.f.d, wr.f.d),
+                    (gr.pen, wr.pen),
+                ] {
+                    assert!(
+                        (x - y).abs() < 1e-9 * (1.0 + y.abs()),
+                        "{a}..{b}: {x} vs {y}"
+                    );
                 }
             }
         }
@@ -128,7 +139,15 @@ fn moves_of_skeleton_stops_are_not_allowed() {
         };
         assert!(k == 0 || !allowed(&s, &mv));
         let j = (k + 2).min(s.len() - 1);
-        assert!(!allowed(&s, &LsMove::Reverse { a: k.min(j), b: k.max(j) }) || k == j);
+        assert!(
+            !allowed(
+                &s,
+                &LsMove::Reverse {
+                    a: k.min(j),
+                    b: k.max(j)
+                }
+            ) || k == j
+        );
     }
 }
 

@@ -223,9 +223,15 @@ pub(super) fn build_ils(own: &[(String, String)]) -> Result<Built, ParamError> {
     const KNOWN: &[&str] = &["k", "perturb", "history", "target", "restart"];
     let mut p = IlsParams::default();
     for (key, value) in own {
-        let count = || number::<usize>(key, value, "a whole number ≥ 1").and_then(|v| {
-            if v >= 1 { Ok(v) } else { Err(bad(key, value, "a whole number ≥ 1")) }
-        });
+        let count = || {
+            number::<usize>(key, value, "a whole number ≥ 1").and_then(|v| {
+                if v >= 1 {
+                    Ok(v)
+                } else {
+                    Err(bad(key, value, "a whole number ≥ 1"))
+                }
+            })
+        };
         match key.as_str() {
             "k" => p.neighbours = count()?,
             "perturb" => p.max_perturb = count()?,
