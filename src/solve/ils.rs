@@ -8,9 +8,9 @@
 //!   at its cheapest place (any candidate location of its event), then run
 //!   the local search ([`local::descend`]) to a local optimum. Charging is
 //!   re-planned by the greedy planner when the kept charge flags leave the
-//!   range short.
+//!   range short. The start is descended once from every stop.
 //! - Penalty: time warp costs `lambda` per minute in the search; `lambda`
-//!   starts at the cost of one minute of driving and adapts so that about
+//!   starts at the cost of ten minutes of driving and adapts so that about
 //!   [`IlsParams::target_feasible`] of the local optima are on time (×1.25
 //!   when too few are, ×0.85 when too many).
 //! - Acceptance: late acceptance (Burke & Bykov 2017) with a history of
@@ -82,6 +82,9 @@ impl Solver for Ils {
         self.search(inst, ctx, start)
     }
 }
+
+/// The time-warp penalty at the start, in minutes of driving per minute late.
+const START_PENALTY: f64 = 10.0;
 
 /// Penalty updates happen after this many local optima.
 const PENALTY_WINDOW: u32 = 50;
@@ -190,10 +193,27 @@ impl Ils {
         let mut tracker = Tracker::new(ctx, route.clone(), cost);
         let neigh = granular::neighbours(inst, &route, p.neighbours.max(1));
         let base = minute_cost(inst, &route);
-        let mut lambda = base;
+        // Start strict (ten minutes of driving per minute late): from a
+        // feasible start the search first shortens the plan on time; the
+        // adaptation then loosens or tightens the penalty.
+        let mut lambda = START_PENALTY * base;
         let mut stats = LsStats::default();
         let mut sums = Sums::new(inst, route);
-        descend(&mut sums, &neigh, lambda, &mut ctx.rng, &mut stats, None);
+        // One pass over every stop (with its cascades), not full passes to a
+        // strict local optimum: from a poor start those took the whole budget.
+        let all: Vec<u32> = {
+            let mut a: Vec<u32> = sums.route().iter().map(|st| st.ev).collect();
+            a.shuffle(&mut ctx.rng);
+            a
+        };
+        descend(
+            &mut sums,
+            &neigh,
+            lambda,
+            &mut ctx.rng,
+            &mut stats,
+            Some(&all),
+        );
         let (mut current, mut current_cost) = (sums.route().to_vec(), sums.cost());
         if current_cost.short_km > KM_EPS {
             current_cost = replan(inst, &mut current, current_cost, &mut scratch);
