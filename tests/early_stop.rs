@@ -97,22 +97,43 @@ fn the_early_stop_is_deterministic_and_no_worse_than_its_start() {
     assert!(!solve::better(&bfd, &a.cost));
 }
 
+/// The iterations of each phase line of a hybrid's statistics, in order.
+fn phase_iterations(sol: &Solution) -> Vec<(String, u64)> {
+    sol.stats
+        .iter()
+        .filter(|(k, _)| k.starts_with("phase "))
+        .map(|(k, v)| {
+            let its = v
+                .split(", ")
+                .find_map(|p| p.strip_suffix(" iterations"))
+                .and_then(|n| n.parse().ok())
+                .expect("a phase line counts its iterations");
+            (k.clone(), its)
+        })
+        .collect()
+}
+
 #[test]
-fn patience_grows_with_the_iteration_of_the_last_improvement() {
-    // With a patience of at least 40 iterations and as many again as the
-    // best took to find, a longer least patience never stops sooner.
+fn the_rounds_grow_and_every_phase_runs_its_whole_share() {
+    // N = 30: no MIP, ALNS 60 % and TS 40 % of each round.
     let (_, inst) = prepared(30, 5);
-    let short = auto(&inst, 200_000, Some(QUICK), 1);
-    let long = auto(
-        &inst,
-        200_000,
-        Some(Patience {
-            min_iterations: 400,
-            ..QUICK
-        }),
-        1,
-    );
-    assert!(long.iterations > short.iterations);
+    let budget = 64_000u64;
+    let early = auto(&inst, budget, Some(QUICK), 1);
+    let phases = phase_iterations(&early);
+    assert!(phases.len() >= 4, "at least two rounds: {phases:?}");
+    for (k, (name, its)) in phases.iter().enumerate() {
+        let round = solve::hybrid::ROUND_SHARES[k / 2];
+        let share = if name == "phase alns" { 0.6 } else { 0.4 };
+        assert_eq!(
+            *its,
+            (budget as f64 * share * round).round() as u64,
+            "{name} of round {}: {phases:?}",
+            k / 2
+        );
+    }
+    // The shares sum to the whole budget: a run that keeps improving uses it all.
+    let total: f64 = solve::hybrid::ROUND_SHARES.iter().sum();
+    assert!((total - 1.0).abs() < 1e-12);
 }
 
 #[test]
@@ -127,4 +148,44 @@ fn on_a_small_trip_the_mip_closes_the_gap_and_auto_says_so() {
         sol.stats
     );
     assert!(sol.iterations < 100_000, "stopped before the budget");
+}
+
+#[test]
+fn a_plan_within_the_gap_tolerance_of_its_bound_is_reported_optimal_and_says_so() {
+    let (trip, inst) = prepared(8, 3);
+    let route = solve::bfd::bfd_route(&inst);
+    let f = evplan::eval::evaluate(&inst, &route).objective;
+    let plan_with = |bound: Option<f64>, optimal: bool| {
+        let meta = PlanMeta {
+            solver: "mip".into(),
+            optimal,
+            bound,
+            seed: 1,
+            iterations: 1,
+            wall_s: 0.0,
+        };
+        to_plan(&inst, &route, &meta)
+    };
+    // Within 0.01 %: optimal, with its gap, and the text says how.
+    let near = plan_with(Some(f * (1.0 - 5e-5)), false);
+    assert_eq!(near.status, "optimal");
+    let gap = near.gap.expect("a gap");
+    assert!((gap - 5e-5).abs() < 1e-9, "{gap}");
+    assert_eq!(near.status_text(), "optimal (gap ≤ 0.01 %)");
+    assert!(evplan::verify::verify(&trip, &near).is_ok());
+    // Beyond it: feasible.
+    let far = plan_with(Some(f * (1.0 - 1e-3)), false);
+    assert_eq!(far.status, "feasible");
+    assert_eq!(far.status_text(), "feasible");
+    // Proven (the solver's own tolerance): plain "optimal".
+    let proven = plan_with(Some(f), true);
+    assert_eq!(proven.status_text(), "optimal");
+    // No bound: no gap.
+    assert_eq!(plan_with(None, false).gap, None);
+    // A plan file written before `gap` existed still reads.
+    let mut json = serde_json::to_value(&near).expect("json");
+    json.as_object_mut().expect("an object").remove("gap");
+    let old: evplan::io::plan::PlanJson = serde_json::from_value(json).expect("reads");
+    assert_eq!(old.gap, None);
+    assert_eq!(old.status_text(), "optimal");
 }

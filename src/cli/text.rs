@@ -27,7 +27,10 @@ pub fn plan(inst: &Instance, route: &[Stop], plan: &PlanJson) -> String {
     let _ = writeln!(
         out,
         "{} — {}, {}, f = {:.6}",
-        plan.trip, plan.solver, plan.status, plan.objective
+        plan.trip,
+        plan.solver,
+        plan.status_text(),
+        plan.objective
     );
     if let Some(b) = plan.bound {
         let _ = writeln!(out, "proven bound {b:.6}");

@@ -6,7 +6,8 @@ use std::fmt;
 use super::{Cost, KM_EPS, Stop, Visit, simulate};
 use crate::instance::{Instance, Kind, Secs};
 use crate::io::plan::{
-    ChargeJson, Components, EndJson, Normalisers, PlanJson, StartJson, StopJson, Weights,
+    ChargeJson, Components, EndJson, Normalisers, OPTIMAL_GAP, PlanJson, StartJson, StopJson, Weights,
+    relative_gap,
 };
 
 /// One stop of a report.
@@ -220,9 +221,13 @@ pub struct PlanMeta {
 pub fn to_plan(inst: &Instance, route: &[Stop], meta: &PlanMeta) -> PlanJson {
     let r = Report::new(inst, route);
     let feasible = r.violations.is_empty();
+    let gap = meta
+        .bound
+        .filter(|_| feasible)
+        .map(|b| relative_gap(r.cost.objective, b));
     let status = if !feasible {
         "infeasible"
-    } else if meta.optimal {
+    } else if meta.optimal || gap.is_some_and(|g| g <= OPTIMAL_GAP) {
         "optimal"
     } else {
         "feasible"
@@ -271,6 +276,7 @@ pub fn to_plan(inst: &Instance, route: &[Stop], meta: &PlanMeta) -> PlanJson {
         status: status.to_string(),
         objective: r.cost.objective,
         bound: meta.bound,
+        gap,
         seed: meta.seed,
         iterations: meta.iterations,
         wall_s: meta.wall_s,

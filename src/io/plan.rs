@@ -7,6 +7,19 @@
 
 use serde::{Deserialize, Serialize};
 
+/// A feasible plan within this relative gap of a proven lower bound is
+/// reported `"optimal"`, with its gap (0.01 %, the MIP's gap under an early stop).
+pub const OPTIMAL_GAP: f64 = 1e-4;
+
+/// Up to this relative gap a plan is optimal without qualification (the
+/// MIP's own optimality tolerance).
+pub const PROVEN_GAP: f64 = 1e-6;
+
+/// The relative gap of objective `f` to a lower `bound` (never negative).
+pub fn relative_gap(f: f64, bound: f64) -> f64 {
+    ((f - bound) / f.abs().max(1e-9)).max(0.0)
+}
+
 /// One plan of one trip.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlanJson {
@@ -14,12 +27,17 @@ pub struct PlanJson {
     pub trip: String,
     /// Which solver made it, e.g. `"bfd"`, `"auto/tabu"`.
     pub solver: String,
-    /// `"optimal"`, `"feasible"` or `"infeasible"`.
+    /// `"optimal"` (proven, or within [`OPTIMAL_GAP`] of a proven bound:
+    /// see `gap`), `"feasible"` or `"infeasible"`.
     pub status: String,
     /// f of DESIGN §5 (the true objective, no penalties).
     pub objective: f64,
     /// A proven lower bound on f, where a solver has one.
     pub bound: Option<f64>,
+    /// The relative gap (f − bound) / |f| of a feasible plan with a bound
+    /// (absent in plans written before it existed: read as none).
+    #[serde(default)]
+    pub gap: Option<f64>,
     /// The seed the solver used.
     pub seed: u64,
     /// Iterations the solver ran.
@@ -152,4 +170,17 @@ pub struct ChargeJson {
     /// charger's `price_per_kwh` + its `session_fee` (0 where free).
     #[serde(default)]
     pub charging_cost: f64,
+}
+
+impl PlanJson {
+    /// The status in words: `"optimal (gap ≤ 0.01 %)"` for a plan that is
+    /// optimal only within [`OPTIMAL_GAP`] of its bound, else the status.
+    pub fn status_text(&self) -> String {
+        match self.gap {
+            Some(g) if self.status == "optimal" && g > PROVEN_GAP => {
+                format!("optimal (gap ≤ {} %)", OPTIMAL_GAP * 100.0)
+            }
+            _ => self.status.clone(),
+        }
+    }
 }

@@ -26,12 +26,13 @@
 //!
 //! With an early stop (the stop rule's `early`, the default of `evplan
 //! solve`), the anytime policy stops when it is done (docs/heuristics.md,
-//! "Stopping early"): each heuristic phase ends when it has stalled (the
-//! [`super::Patience`] rule); the phases run in rounds, and a round that
-//! improves nothing ends the heuristics; the MIP then stops at a proven
-//! optimum, when the gap to its bound is below [`EARLY_GAP`], or (with a
-//! time limit) when its incumbent has stalled ([`phase::Watchdog`]); and
-//! the budget stays the hard cap.
+//! "Stopping early"): the heuristic phases run in rounds of growing length
+//! ([`ROUND_SHARES`]), each phase its whole share of a round, and a round
+//! after the first that improves nothing ends them; the MIP then stops at a
+//! proven optimum, when the gap to its bound is below [`EARLY_GAP`], or
+//! (with a time limit) when neither its incumbent nor its bound has
+//! improved for the [`super::Patience`] ([`phase::Watchdog`]); and the
+//! budget stays the hard cap.
 
 mod phase;
 
@@ -53,10 +54,14 @@ pub const DEFAULT_BUDGET: Duration = Duration::from_secs(15);
 /// With an early stop, the MIP stops when its gap to the proven bound is
 /// at most this (relative): 0.01 %, well within the 0.05 % the early stop
 /// may cost.
-pub const EARLY_GAP: f64 = 1e-4;
+pub const EARLY_GAP: f64 = crate::io::plan::OPTIMAL_GAP;
 
-/// With an early stop, at most this many rounds of the heuristic phases.
-pub const MAX_ROUNDS: usize = 8;
+/// With an early stop, the heuristic phases run in rounds: round k gets
+/// this share of their budget (time or iterations). After two short rounds
+/// each round is as long as all before it together, so the wait for an
+/// improvement grows with the time the run has taken; they sum to 1, so a
+/// run that keeps improving uses the whole budget.
+pub const ROUND_SHARES: [f64; 5] = [1.0 / 16.0, 1.0 / 16.0, 1.0 / 8.0, 1.0 / 4.0, 1.0 / 2.0];
 
 /// How the hybrid chooses its methods.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -242,10 +247,12 @@ impl Hybrid {
         run.finish(self.name())
     }
 
-    /// The anytime plan with an early stop: the heuristic phases in rounds,
-    /// each phase until it stalls, until a round improves nothing; then the
-    /// MIP (small trips) until its gap is below [`EARLY_GAP`]. Every phase
-    /// keeps its share of the budget as a cap, and the budget is the hard cap.
+    /// The anytime plan with an early stop: the heuristic phases in rounds
+    /// of growing length ([`ROUND_SHARES`] of their budget, each phase
+    /// running its whole share of the round), until a round after the first
+    /// improves nothing; then the MIP (small trips) with all the time left,
+    /// until it proves the optimum, its gap is at most [`EARLY_GAP`], or it
+    /// has stalled ([`phase::Watchdog`]). The budget is the hard cap.
     fn run_early(&self, run: &mut phase::Run, plan: &[(Method, StopRule)]) {
         let early = run.ctx.stop.early;
         let (heuristics, exact): (Vec<_>, Vec<_>) =
@@ -255,20 +262,21 @@ impl Hybrid {
         let done = |run: &phase::Run| {
             run.ctx.cancelled() || run.optimal || run.gap_within(EARLY_GAP) || budget.spent(run)
         };
-        for _ in 0..MAX_ROUNDS {
+        for (round, share) in ROUND_SHARES.iter().enumerate() {
             let mut improved = false;
             for (method, stop) in &heuristics {
                 if done(run) {
                     return;
                 }
                 phase_no += 1;
-                let mut stop = *stop;
-                stop.early = early;
+                // A heuristic phase is not stopped by stalling: its schedule
+                // (ALNS's cooling, its destroy degree) spans its whole share.
+                let mut stop = scaled(stop, *share);
                 budget.cap(run, &mut stop);
                 run.phase(method.name());
                 improved |= run_phase(run, *method, stop, phase_no);
             }
-            if !improved {
+            if round > 0 && !improved {
                 break;
             }
         }
@@ -287,6 +295,18 @@ impl Hybrid {
             run.phase(method.name());
             run_phase(run, *method, stop, phase_no);
         }
+    }
+}
+
+/// A phase's stop rule shrunk to `share` of it (at least one iteration).
+fn scaled(stop: &StopRule, share: f64) -> StopRule {
+    StopRule {
+        max_iterations: stop
+            .max_iterations
+            .map(|i| ((i as f64 * share).round() as u64).max(1)),
+        time_limit: stop.time_limit.map(|t| t.mul_f64(share)),
+        max_stale: stop.max_stale,
+        early: None,
     }
 }
 

@@ -221,9 +221,10 @@ impl Progress for Relay<'_> {
 
 /// The early stop of the MIP phase (time-limited runs): forwards HiGHS's
 /// progress and sets the phase's own cancel flag when the outer run is
-/// cancelled or when the MIP's incumbent has not improved for the
-/// [`Patience`] — at least as long as the run had taken when the MIP
-/// started, and as long again as its last improvement took.
+/// cancelled or when neither the MIP's incumbent nor its proven bound has
+/// improved for the [`Patience`] — at least as long as the run had taken
+/// when the MIP started, and as long again as its last improvement took.
+/// (A MIP whose bound still rises is still closing the gap.)
 pub struct Watchdog<'p> {
     inner: &'p dyn Progress,
     outer: Arc<AtomicBool>,
@@ -260,7 +261,9 @@ impl<'p> Watchdog<'p> {
             return;
         };
         match *event {
-            ProgressEvent::NewBest { elapsed_s, .. } => *at = elapsed_s,
+            ProgressEvent::NewBest { elapsed_s, .. } | ProgressEvent::Bound { elapsed_s, .. } => {
+                *at = elapsed_s
+            }
             ProgressEvent::Iteration { elapsed_s, .. }
                 if self.patience.exhausted(*at, elapsed_s - *at, self.least_s) =>
             {

@@ -10,6 +10,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, Gauge, GraphType, Widget};
 
 use super::{fit, pane_block};
+use crate::io::plan::{OPTIMAL_GAP, relative_gap};
 use crate::solve::registry::label as solver_label;
 use crate::tui::action::Pane;
 use crate::tui::app::{App, BUDGETS_S, RunState};
@@ -94,15 +95,20 @@ impl<'a> SolverView<'a> {
         if !r.feasible && r.best.is_some() {
             second.push_str(" (infeasible)");
         }
+        let gap = match (r.bound, r.best) {
+            (Some(b), Some(f)) => Some(relative_gap(f, b)),
+            _ => None,
+        };
         if r.optimal {
             second.push_str(" · optimal");
-        } else if let (Some(b), Some(f)) = (r.bound, r.best) {
-            let gap = if f.abs() > 1e-12 {
-                (f - b) / f.abs() * 100.0
-            } else {
-                0.0
-            };
-            second.push_str(&format!(" · gap {gap:.1}%"));
+        } else if let Some(g) = gap.filter(|g| r.feasible && *g <= OPTIMAL_GAP) {
+            second.push_str(&format!(
+                " · optimal (gap ≤ {} %, {:.3} %)",
+                OPTIMAL_GAP * 100.0,
+                g * 100.0
+            ));
+        } else if let Some(g) = gap {
+            second.push_str(&format!(" · gap {:.1}%", g * 100.0));
         }
         if let Some(q) = r.quality {
             second.push_str(&format!(" · quality {q:.3}"));
