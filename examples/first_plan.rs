@@ -40,7 +40,7 @@ fn time_one(trip: &Path, whole: bool) -> Result<(), String> {
     if !app.open(trip) {
         return Err("cannot open".into());
     }
-    app.solver.early_stop = !whole;
+    app.ui.solver.early_stop = !whole;
     let mut term = Terminal::new(TestBackend::new(160, 50)).map_err(|e| e.to_string())?;
     let t0 = Instant::now();
     app.update(Action::Solve);
@@ -54,7 +54,7 @@ fn time_one(trip: &Path, whole: bool) -> Result<(), String> {
             app.update(Action::Worker(Box::new(u)));
         }
         app.update(Action::Tick);
-        if let Some(p) = app.plan.as_ref().filter(|p| p.live) {
+        if let Some(p) = app.planner.plan.as_ref().filter(|p| p.live) {
             let f = p.report.cost.objective;
             if shown.last().is_none_or(|&(_, g)| g != f) {
                 term.draw(|fr| view::draw(fr, &app))
@@ -66,7 +66,7 @@ fn time_one(trip: &Path, whole: bool) -> Result<(), String> {
         }
     }
     let done = t0.elapsed();
-    let plan = app.plan.as_ref().ok_or("no plan")?;
+    let plan = app.planner.plan.as_ref().ok_or("no plan")?;
     let f = plan.report.cost.objective;
     let close = shown
         .iter()

@@ -112,8 +112,8 @@ fn bench(args: &[String], (w, h): (u16, u16)) -> anyhow::Result<()> {
             app.update(Action::Worker(Box::new(u)));
         }
     }
-    anyhow::ensure!(app.plan.is_some(), "no plan for {}", trip.display());
-    let events = app.trip.events.len();
+    anyhow::ensure!(app.planner.plan.is_some(), "no plan for {}", trip.display());
+    let events = app.doc.trip.events.len();
     let mut term = Terminal::new(TestBackend::new(w, h))?;
     println!(
         "{} ({events} events), {w}x{h}, {frames} frames per view",

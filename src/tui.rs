@@ -271,7 +271,7 @@ fn event_loop(
 ) -> anyhow::Result<()> {
     let size = terminal.size()?;
     app.update(Action::Resize(size.width, size.height));
-    while !app.quit && signal.load(Ordering::SeqCst) == 0 {
+    while !app.ui.quit && signal.load(Ordering::SeqCst) == 0 {
         terminal.draw(|f| view::draw(f, app))?;
         let tick = if app.busy() { TICK_BUSY } else { TICK_IDLE };
         if event::poll(tick)? {
@@ -280,7 +280,7 @@ fn event_loop(
                 if let Some(a) = action_of(app, &ev) {
                     app.update(a);
                 }
-                if app.quit || !event::poll(Duration::ZERO)? {
+                if app.ui.quit || !event::poll(Duration::ZERO)? {
                     break;
                 }
             }
@@ -288,7 +288,7 @@ fn event_loop(
         while let Some(u) = app.worker().and_then(worker::Worker::try_recv) {
             app.update(Action::Worker(Box::new(u)));
         }
-        if app.busy() {
+        if app.busy() || app.recovery_busy() {
             app.update(Action::Tick);
         }
     }

@@ -6,8 +6,8 @@ use std::fmt;
 use super::{Cost, KM_EPS, Stop, Visit, simulate};
 use crate::instance::{Instance, Kind, Secs};
 use crate::io::plan::{
-    ChargeJson, Components, EndJson, Normalisers, OPTIMAL_GAP, PlanJson, StartJson, StopJson, Weights,
-    relative_gap,
+    ChargeJson, Components, EndJson, Normalisers, OPTIMAL_GAP, PlanJson, StartJson, StopJson,
+    Weights, relative_gap,
 };
 
 /// One stop of a report.

@@ -22,51 +22,32 @@ use std::path::PathBuf;
 
 pub use files::{Picker, PickerPurpose, new_trip};
 pub use live::{LIVE_EVERY, Live};
-pub use parts::{Options, Overlay, PrefsPane, ResultsPane, SolverPane, Status, TripPane};
+pub use parts::{
+    Document, Options, Overlay, Planner, PrefsPane, ResultsPane, SolverPane, Status, TripPane, Ui,
+};
 pub use plan::{BUDGETS_S, Readout, RunState};
 pub use recover::RecoveryOffer;
 
 use super::action::{Action, Pane, ResultsView};
 use super::dirs::Dirs;
 use super::keymap::{Context, Keymap};
-use super::worker::{Lookup, Solved, Worker};
+use super::worker::{Lookup, Worker};
 use crate::model::Trip;
-use crate::model::validate::{Issue, Severity, validate};
+use crate::model::validate::{Severity, validate};
 
 /// How many trip versions undo keeps.
 const UNDO_DEPTH: usize = 100;
 
-/// The whole planner.
+/// The whole planner: three owned parts — the [`Document`] (the trip and
+/// what belongs to it), the [`Planner`] (solving and its results) and the
+/// [`Ui`] (what is on screen) — and the services every part reads.
 pub struct App {
-    /// The trip being edited.
-    pub trip: Trip,
-    /// Its file, once opened or saved.
-    pub path: Option<PathBuf>,
-    /// The trip as last opened or saved (unsaved changes: `trip != saved`).
-    saved: Trip,
-    undo: Vec<Trip>,
-    /// The validator's findings for `trip`.
-    pub issues: Vec<Issue>,
-    /// The focused pane.
-    pub focus: Pane,
-    /// Trip pane state.
-    pub trip_pane: TripPane,
-    /// Preferences pane state.
-    pub prefs: PrefsPane,
-    /// Solver pane state.
-    pub solver: SolverPane,
-    /// Results pane state.
-    pub results: ResultsPane,
-    /// The latest plan.
-    pub plan: Option<Box<Solved>>,
-    /// Best objective seen per trip (by the text of the trip), for the quality readout.
-    best_known: Vec<(u64, f64)>,
-    /// The open overlay.
-    pub overlay: Option<Overlay>,
-    /// Overlays waiting for the open one to close (e.g. a recovery offer and warnings at start).
-    queued: Vec<Overlay>,
-    /// The top-bar message.
-    pub status: Option<Status>,
+    /// The trip being edited, its undo, issues and recovery file.
+    pub doc: Document,
+    /// The solver worker, the run, the plan.
+    pub planner: Planner,
+    /// Focus, panes, overlays, status.
+    pub ui: Ui,
     /// The key table.
     pub keymap: Keymap,
     /// The config and data folders (`None` when the platform has none).
@@ -75,15 +56,8 @@ pub struct App {
     pub recent: Vec<PathBuf>,
     /// The sample trips.
     pub samples: Vec<PathBuf>,
-    worker: Option<Worker>,
-    /// The terminal size.
-    pub size: (u16, u16),
-    /// Set when the app should exit.
-    pub quit: bool,
     /// Fixed settings.
     pub opts: Options,
-    /// The recovery file of the unsaved edits.
-    recovery: recover::Recovery,
 }
 
 impl App {
@@ -108,40 +82,46 @@ impl App {
             ),
         };
         let mut app = App {
-            saved: trip.clone(),
-            issues: Vec::new(),
-            trip,
-            path: None,
-            undo: Vec::new(),
-            focus: Pane::Trip,
-            trip_pane: TripPane::default(),
-            prefs: PrefsPane::default(),
-            solver: SolverPane {
-                choice: plan::default_solver(),
-                budget: plan::DEFAULT_BUDGET,
-                early_stop: true,
+            doc: Document {
+                saved: trip.clone(),
+                issues: Vec::new(),
+                trip,
+                path: None,
+                undo: Vec::new(),
+                recovery,
+            },
+            planner: Planner {
+                worker,
                 run: RunState::Idle,
                 readout: Readout::default(),
                 live: Live::default(),
+                plan: None,
+                best_known: Vec::new(),
             },
-            results: ResultsPane {
-                view: ResultsView::Timeline,
-                scroll: 0,
+            ui: Ui {
+                focus: Pane::Trip,
+                trip_pane: TripPane::default(),
+                prefs: PrefsPane::default(),
+                solver: SolverPane {
+                    choice: plan::default_solver(),
+                    budget: plan::DEFAULT_BUDGET,
+                    early_stop: true,
+                },
+                results: ResultsPane {
+                    view: ResultsView::Timeline,
+                    scroll: 0,
+                },
+                overlay: None,
+                queued: Vec::new(),
+                status,
+                size: (80, 24),
+                quit: false,
             },
-            plan: None,
-            best_known: Vec::new(),
-            overlay: None,
-            queued: Vec::new(),
-            status,
             keymap,
             dirs,
             recent,
             samples: super::dirs::sample_trips(),
-            worker,
-            size: (80, 24),
-            quit: false,
             opts,
-            recovery,
         };
         app.revalidate();
         app
@@ -149,42 +129,44 @@ impl App {
 
     /// True when the trip differs from its file.
     pub fn dirty(&self) -> bool {
-        self.trip != self.saved
+        self.doc.trip != self.doc.saved
     }
 
     /// True while a solve of ours is queued or running.
     pub fn busy(&self) -> bool {
-        matches!(self.solver.run, RunState::Running { .. })
+        matches!(self.planner.run, RunState::Running { .. })
     }
 
     /// The worker, for the event loop to drain.
     pub fn worker(&self) -> Option<&Worker> {
-        self.worker.as_ref()
+        self.planner.worker.as_ref()
     }
 
     /// The keymap contexts that apply now, most specific first.
     pub fn contexts(&self) -> Vec<Context> {
-        match &self.overlay {
+        match &self.ui.overlay {
             Some(Overlay::Help { .. }) => vec![Context::Help],
             Some(Overlay::Form(_)) => vec![Context::Form],
             Some(Overlay::Picker(_)) => vec![Context::Picker],
             Some(Overlay::ConfirmQuit) => vec![Context::Confirm],
             Some(Overlay::Message { .. }) => vec![Context::Message],
             Some(Overlay::Recovery(_)) => vec![Context::Recovery],
-            None => vec![pane_context(self.focus), Context::Global],
+            None => vec![pane_context(self.ui.focus), Context::Global],
         }
     }
 
     /// The number of errors (not warnings) the validator found.
     pub fn error_count(&self) -> usize {
-        self.issues
+        self.doc
+            .issues
             .iter()
             .filter(|i| i.severity == Severity::Error)
             .count()
     }
 
     /// Applies one action: the only place where state changes. After an
-    /// action that may have changed the trip, the recovery file follows it.
+    /// action that may have changed the trip, the recovery file follows it
+    /// (written by a thread of its own: `recover::write`).
     pub fn update(&mut self, action: Action) {
         let may_edit = !matches!(
             action,
@@ -194,6 +176,11 @@ impl App {
         if may_edit {
             self.sync_recovery();
         }
+        self.collect_recovery();
+        if self.ui.quit {
+            // Nothing the recovery writer was asked to do is left undone.
+            self.flush_recovery();
+        }
     }
 
     fn apply(&mut self, action: Action) {
@@ -201,7 +188,7 @@ impl App {
             Action::Worker(u) => return self.on_worker(*u),
             Action::Tick => return self.flush_live(false),
             Action::Resize(w, h) => {
-                self.size = (w, h);
+                self.ui.size = (w, h);
                 return;
             }
             Action::Click { .. } | Action::ScrollUp { .. } | Action::ScrollDown { .. } => {
@@ -209,15 +196,15 @@ impl App {
             }
             _ => {}
         }
-        match self.overlay.take() {
+        match self.ui.overlay.take() {
             Some(overlay) => {
                 self.on_overlay(overlay, action);
-                if self.overlay.is_none() && !self.queued.is_empty() {
-                    self.overlay = Some(self.queued.remove(0));
+                if self.ui.overlay.is_none() && !self.ui.queued.is_empty() {
+                    self.ui.overlay = Some(self.ui.queued.remove(0));
                 }
             }
             None => {
-                self.status = None;
+                self.ui.status = None;
                 if !self.on_global(&action) {
                     self.on_pane(&action);
                 }
@@ -229,17 +216,20 @@ impl App {
     fn on_global(&mut self, action: &Action) -> bool {
         match action {
             Action::Quit => self.request_quit(),
-            Action::Help => self.overlay = Some(Overlay::Help { scroll: 0 }),
+            Action::Help => self.ui.overlay = Some(Overlay::Help { scroll: 0 }),
             Action::FocusNext | Action::FocusPrev => {
-                let i = Pane::ALL.iter().position(|p| *p == self.focus).unwrap_or(0);
+                let i = Pane::ALL
+                    .iter()
+                    .position(|p| *p == self.ui.focus)
+                    .unwrap_or(0);
                 let step = if *action == Action::FocusNext {
                     1
                 } else {
                     Pane::ALL.len() - 1
                 };
-                self.focus = Pane::ALL[(i + step) % Pane::ALL.len()];
+                self.ui.focus = Pane::ALL[(i + step) % Pane::ALL.len()];
             }
-            Action::Focus(p) => self.focus = *p,
+            Action::Focus(p) => self.ui.focus = *p,
             Action::Solve => self.solve(),
             Action::Stop => self.stop(),
             Action::Save => self.save(false),
@@ -260,7 +250,7 @@ impl App {
 
     /// Actions of the focused pane.
     fn on_pane(&mut self, action: &Action) {
-        match self.focus {
+        match self.ui.focus {
             Pane::Trip => self.on_trip(action),
             Pane::Prefs => self.on_prefs(action),
             Pane::Solver => self.on_solver(action),
@@ -270,22 +260,22 @@ impl App {
 
     /// Replaces the trip, keeping the old one for undo.
     fn set_trip(&mut self, trip: Trip) {
-        if trip == self.trip {
+        if trip == self.doc.trip {
             return;
         }
-        let old = std::mem::replace(&mut self.trip, trip);
-        self.undo.push(old);
-        if self.undo.len() > UNDO_DEPTH {
-            self.undo.remove(0);
+        let old = std::mem::replace(&mut self.doc.trip, trip);
+        self.doc.undo.push(old);
+        if self.doc.undo.len() > UNDO_DEPTH {
+            self.doc.undo.remove(0);
         }
         self.revalidate();
     }
 
     /// Brings back the trip before the last change.
     fn undo(&mut self) {
-        match self.undo.pop() {
+        match self.doc.undo.pop() {
             Some(t) => {
-                self.trip = t;
+                self.doc.trip = t;
                 self.revalidate();
                 self.say("undone");
             }
@@ -295,23 +285,23 @@ impl App {
 
     /// Runs the validator and keeps the selection in range.
     fn revalidate(&mut self) {
-        self.issues = validate(&self.trip);
-        let n = self.trip.events.len();
-        self.trip_pane.selected = self.trip_pane.selected.min(n.saturating_sub(1));
+        self.doc.issues = validate(&self.doc.trip);
+        let n = self.doc.trip.events.len();
+        self.ui.trip_pane.selected = self.ui.trip_pane.selected.min(n.saturating_sub(1));
     }
 
     /// Shows an overlay now, or after the open one closes.
     pub(crate) fn show(&mut self, overlay: Overlay) {
-        if self.overlay.is_some() {
-            self.queued.push(overlay);
+        if self.ui.overlay.is_some() {
+            self.ui.queued.push(overlay);
         } else {
-            self.overlay = Some(overlay);
+            self.ui.overlay = Some(overlay);
         }
     }
 
     /// A status message.
     fn say(&mut self, text: impl Into<String>) {
-        self.status = Some(Status {
+        self.ui.status = Some(Status {
             text: text.into(),
             error: false,
         });
@@ -319,7 +309,7 @@ impl App {
 
     /// An error in the status line.
     fn warn(&mut self, text: impl Into<String>) {
-        self.status = Some(Status {
+        self.ui.status = Some(Status {
             text: text.into(),
             error: true,
         });

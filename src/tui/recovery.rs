@@ -398,5 +398,9 @@ pub fn differences(disk: &Trip, recovered: &Trip) -> Vec<String> {
     out
 }
 
+mod writer;
+
+pub use writer::{Outcome, Writer};
+
 #[cfg(test)]
 mod tests;

@@ -107,13 +107,13 @@ pub fn run_script(
                 registry::names().join(", ")
             );
         };
-        app.solver.choice = i;
+        app.ui.solver.choice = i;
     }
-    app.solver.early_stop = set.early_stop;
+    app.ui.solver.early_stop = set.early_stop;
     if let Some(t) = trip
         && !app.open(t)
     {
-        let why = match &app.overlay {
+        let why = match &app.ui.overlay {
             Some(super::app::Overlay::Message { lines, .. }) => lines.join("\n"),
             _ => String::new(),
         };
@@ -129,7 +129,7 @@ pub fn run_script(
     };
     let total = parsed.steps.len();
     for (k, (line, step)) in parsed.steps.into_iter().enumerate() {
-        if run.app.quit {
+        if run.app.ui.quit {
             run.outcome.failures.push(format!(
                 "line {line}: the app had quit; {} step(s) skipped",
                 total - k
@@ -140,7 +140,7 @@ pub fn run_script(
         run.outcome.steps += 1;
         draw(&mut term, &run.app)?;
     }
-    run.outcome.quit = run.app.quit;
+    run.outcome.quit = run.app.ui.quit;
     run.snapshot(&mut term, "last")?;
     Ok(run.outcome)
 }
@@ -256,7 +256,7 @@ impl Replay {
     /// it shows its first plan.
     fn wait(&mut self, line: usize, plan: bool) {
         let started = Instant::now();
-        while self.app.busy() && !(plan && self.app.solver.live.shown()) {
+        while self.app.busy() && !(plan && self.app.planner.live.shown()) {
             let left = WAIT_LIMIT.saturating_sub(started.elapsed());
             let Some(update) = (if left.is_zero() {
                 None

@@ -154,7 +154,7 @@ pub fn pane_block(pane: Pane, focused: bool, extra: &str) -> Block<'static> {
 /// Draws the whole screen.
 pub fn draw(frame: &mut Frame, app: &App) {
     let area = frame.area();
-    let a = areas(area, app.focus);
+    let a = areas(area, app.ui.focus);
     let buf = frame.buffer_mut();
     bars::TopBar::new(app).render(a.top, buf);
     if let Some(t) = a.tabs {

@@ -183,16 +183,16 @@ impl App {
         if let Some(w) = self.worker() {
             w.cancel();
         }
-        self.saved = trip.clone();
-        self.trip = trip;
-        self.path = path;
-        self.undo.clear();
-        self.plan = None;
-        self.solver.run = RunState::Idle;
-        self.solver.readout = Default::default();
-        self.trip_pane.selected = 0;
-        self.results.scroll = 0;
-        self.focus = Pane::Trip;
+        self.doc.saved = trip.clone();
+        self.doc.trip = trip;
+        self.doc.path = path;
+        self.doc.undo.clear();
+        self.planner.plan = None;
+        self.planner.run = RunState::Idle;
+        self.planner.readout = Default::default();
+        self.ui.trip_pane.selected = 0;
+        self.ui.results.scroll = 0;
+        self.ui.focus = Pane::Trip;
         self.revalidate();
     }
 
@@ -207,10 +207,10 @@ impl App {
 
     /// Saves to the trip's file, or asks for one.
     pub(super) fn save(&mut self, then_quit: bool) {
-        match self.path.clone() {
+        match self.doc.path.clone() {
             Some(p) => {
                 if self.save_to(&p) && then_quit {
-                    self.quit = true;
+                    self.ui.quit = true;
                 }
             }
             None => self.open_picker(PickerPurpose::SaveAs { then_quit }),
@@ -225,10 +225,10 @@ impl App {
             self.warn(format!("cannot create {}: {e}", dir.display()));
             return false;
         }
-        match io::save(&self.trip, path) {
+        match io::save(&self.doc.trip, path) {
             Ok(()) => {
-                self.saved = self.trip.clone();
-                self.path = Some(path.to_path_buf());
+                self.doc.saved = self.doc.trip.clone();
+                self.doc.path = Some(path.to_path_buf());
                 self.remember(path);
                 self.say(format!("saved {}", path.display()));
                 true
@@ -258,6 +258,7 @@ impl App {
             PickerPurpose::Sample => (Input::default(), self.samples.clone()),
             PickerPurpose::SaveAs { .. } => {
                 let default = self
+                    .doc
                     .path
                     .clone()
                     .unwrap_or_else(|| self.default_path("toml"));
@@ -277,7 +278,7 @@ impl App {
                 (Input::new(p.display().to_string()), Vec::new())
             }
         };
-        self.overlay = Some(Overlay::Picker(Picker {
+        self.ui.overlay = Some(Overlay::Picker(Picker {
             purpose,
             input,
             entries,
@@ -288,7 +289,7 @@ impl App {
 
     /// Where a new trip's file goes: `<data>/trips/<trip-name>.<ext>`.
     pub(super) fn default_path(&self, ext: &str) -> PathBuf {
-        let name = file_name_for(&self.trip.name);
+        let name = file_name_for(&self.doc.trip.name);
         let name = Path::new(&name).with_extension(ext);
         self.dirs
             .as_ref()
@@ -319,7 +320,7 @@ impl App {
                 };
                 let Some(target) = target else {
                     p.error = Some("type a path".into());
-                    self.overlay = Some(Overlay::Picker(p));
+                    self.ui.overlay = Some(Overlay::Picker(p));
                     return;
                 };
                 match p.purpose {
@@ -330,10 +331,10 @@ impl App {
                     }
                     PickerPurpose::SaveAs { then_quit } => {
                         if self.save_to(&target) {
-                            self.quit = then_quit;
+                            self.ui.quit = then_quit;
                             return;
                         }
-                        p.error = self.status.as_ref().map(|s| s.text.clone());
+                        p.error = self.ui.status.as_ref().map(|s| s.text.clone());
                     }
                     PickerPurpose::ImportIcs => {
                         // Success and failure both end in a message box.
@@ -354,13 +355,13 @@ impl App {
                 }
             }
         }
-        self.overlay = Some(Overlay::Picker(p));
+        self.ui.overlay = Some(Overlay::Picker(p));
     }
 
     /// Quit, or ask first when there are unsaved changes.
     pub(super) fn request_quit(&mut self) {
         if self.dirty() {
-            self.overlay = Some(Overlay::ConfirmQuit);
+            self.ui.overlay = Some(Overlay::ConfirmQuit);
         } else {
             self.finish();
         }
@@ -373,7 +374,7 @@ impl App {
             w.cancel();
         }
         self.discard_recovery();
-        self.quit = true;
+        self.ui.quit = true;
     }
 
     /// The quit dialog: save and quit, discard, or go back.
@@ -382,7 +383,7 @@ impl App {
             Action::SaveAndQuit => self.save(true),
             Action::DiscardAndQuit => self.finish(),
             Action::Back => {}
-            _ => self.overlay = Some(Overlay::ConfirmQuit),
+            _ => self.ui.overlay = Some(Overlay::ConfirmQuit),
         }
     }
 }

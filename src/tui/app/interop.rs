@@ -18,7 +18,7 @@ impl App {
     /// The `.ics` files next to the trip and in the working (or base) folder, by name.
     pub(super) fn calendar_files(&self) -> Vec<PathBuf> {
         let mut dirs: Vec<PathBuf> = Vec::new();
-        if let Some(dir) = self.path.as_ref().and_then(|p| p.parent()) {
+        if let Some(dir) = self.doc.path.as_ref().and_then(|p| p.parent()) {
             dirs.push(if dir.as_os_str().is_empty() {
                 PathBuf::from(".")
             } else {
@@ -61,9 +61,9 @@ impl App {
             tz: self.opts.tz,
             ..ImportOptions::default()
         };
-        match interop::import_ics(&text, Some(&self.trip), &opts) {
+        match interop::import_ics(&text, Some(&self.doc.trip), &opts) {
             Ok(imp) => {
-                let lines = import_report(&imp, path, &self.trip.start.place);
+                let lines = import_report(&imp, path, &self.doc.trip.start.place);
                 let n = imp.added.len();
                 let unplaced = imp.unplaced.len();
                 self.set_trip(imp.trip);
@@ -87,7 +87,7 @@ impl App {
 
     /// Opens the export dialog, when there is a plan to export.
     pub(super) fn start_export(&mut self, purpose: PickerPurpose) {
-        if self.plan.is_none() {
+        if self.planner.plan.is_none() {
             self.warn("no plan to export yet: press s to plan the trip first");
             return;
         }
@@ -96,7 +96,7 @@ impl App {
 
     /// Where an export goes by default: next to the trip file, named like it.
     pub(super) fn export_default(&self, ext: &str) -> PathBuf {
-        match &self.path {
+        match &self.doc.path {
             Some(p) => p.with_extension(ext),
             None => self.default_path(ext),
         }
@@ -105,7 +105,7 @@ impl App {
     /// The current plan as the plan JSON (DESIGN §7), with the trip it was
     /// made for: the pipeline's, diagnostics included; a live plan's is made here.
     pub(super) fn plan_json(&self) -> Option<(&crate::model::Trip, PlanJson)> {
-        let s = self.plan.as_ref()?;
+        let s = self.planner.plan.as_ref()?;
         if let Some(plan) = &s.plan {
             return Some((&s.trip, plan.clone()));
         }

@@ -40,7 +40,7 @@ impl App {
     /// Shows the newest best route as the plan, unless one was shown less
     /// than [`LIVE_EVERY`] ago (`now` ignores that).
     pub(super) fn flush_live(&mut self, now: bool) {
-        let live = &mut self.solver.live;
+        let live = &mut self.planner.live;
         let due = now || live.shown_at.is_none_or(|t| t.elapsed() >= LIVE_EVERY);
         if !due || live.pending.is_none() || live.inst.is_none() {
             return;
@@ -52,8 +52,8 @@ impl App {
         };
         live.shown_at = Some(Instant::now());
         let report = Report::new(&inst, &route);
-        let r = &self.solver.readout;
-        self.plan = Some(Box::new(Solved {
+        let r = &self.planner.readout;
+        self.planner.plan = Some(Box::new(Solved {
             trip,
             solution: Solution {
                 route,

@@ -12,18 +12,18 @@ use crate::tui::view::{self, bars, overlay, prefs, results, trip};
 impl App {
     /// Mouse actions.
     pub(super) fn on_mouse(&mut self, action: &Action) {
-        let screen = Rect::new(0, 0, self.size.0, self.size.1);
+        let screen = Rect::new(0, 0, self.ui.size.0, self.ui.size.1);
         let (x, y, wheel) = match *action {
             Action::Click { x, y } => (x, y, 0i8),
             Action::ScrollUp { x, y } => (x, y, -1),
             Action::ScrollDown { x, y } => (x, y, 1),
             _ => return,
         };
-        if let Some(o) = self.overlay.take() {
-            self.overlay = Some(self.mouse_on_overlay(o, screen, y, wheel));
+        if let Some(o) = self.ui.overlay.take() {
+            self.ui.overlay = Some(self.mouse_on_overlay(o, screen, y, wheel));
             return;
         }
-        let a = view::areas(screen, self.focus);
+        let a = view::areas(screen, self.ui.focus);
         if let (Some(tabs), 0) = (a.tabs, wheel)
             && y == tabs.y
         {
@@ -31,7 +31,7 @@ impl App {
                 .into_iter()
                 .find(|(_, x0, w)| x >= *x0 && x < x0 + w)
             {
-                self.focus = p;
+                self.ui.focus = p;
             }
             return;
         }
@@ -46,16 +46,16 @@ impl App {
             }
             return;
         }
-        self.focus = pane;
+        self.ui.focus = pane;
         match pane {
             Pane::Trip => {
                 if let Some(i) = trip::event_at(self, area, y) {
-                    self.trip_pane.selected = i;
+                    self.ui.trip_pane.selected = i;
                 }
             }
             Pane::Prefs => {
                 if let Some((i, value)) = prefs::hit(area, x, y) {
-                    self.prefs.selected = i;
+                    self.ui.prefs.selected = i;
                     if let Some(v) = value {
                         let pct = crate::tui::sliders::set(self.percentages(), i, v);
                         self.set_percentages(pct);
@@ -69,8 +69,8 @@ impl App {
                         .into_iter()
                         .find(|(_, x0, w)| x >= *x0 && x < x0 + w)
                 {
-                    self.results.view = v;
-                    self.results.scroll = 0;
+                    self.ui.results.view = v;
+                    self.ui.results.scroll = 0;
                 }
             }
             Pane::Solver => {}
@@ -110,7 +110,7 @@ impl App {
                 lines,
                 scroll,
             } => {
-                let max = crate::tui::view::dialogs::message_max_scroll(&lines, self.size);
+                let max = crate::tui::view::dialogs::message_max_scroll(&lines, self.ui.size);
                 let scroll = match wheel {
                     -1 => scroll.saturating_sub(3),
                     1 => (scroll + 3).min(max),

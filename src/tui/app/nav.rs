@@ -18,7 +18,7 @@ impl App {
                     Action::PageDown => scroll + 10,
                     _ => scroll,
                 };
-                self.overlay = Some(Overlay::Help { scroll });
+                self.ui.overlay = Some(Overlay::Help { scroll });
             }
             Overlay::Message { .. } if action == Action::Back => {}
             Overlay::Message {
@@ -34,8 +34,8 @@ impl App {
                     Action::First => 0,
                     _ => scroll,
                 };
-                let scroll = scroll.min(dialogs::message_max_scroll(&lines, self.size));
-                self.overlay = Some(Overlay::Message {
+                let scroll = scroll.min(dialogs::message_max_scroll(&lines, self.ui.size));
+                self.ui.overlay = Some(Overlay::Message {
                     title,
                     lines,
                     scroll,
@@ -50,7 +50,7 @@ impl App {
 
     /// Results pane: views and scrolling.
     pub(super) fn on_results(&mut self, action: &Action) {
-        let r = &mut self.results;
+        let r = &mut self.ui.results;
         match action {
             Action::NextView => {
                 let i = ResultsView::ALL

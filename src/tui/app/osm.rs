@@ -56,7 +56,7 @@ impl App {
             Ok(i) => i,
             Err(e) => return self.show(Overlay::message(title, vec![e])),
         };
-        match enrich::enrich(&self.trip, &index, enrich::Options::default()) {
+        match enrich::enrich(&self.doc.trip, &index, enrich::Options::default()) {
             Ok((trip, summary)) => {
                 let mut lines: Vec<String> = summary
                     .resolved
@@ -94,7 +94,7 @@ impl App {
                 self.search_place(form);
                 Some(true)
             }
-            Action::Enrich => match form.build(&self.trip) {
+            Action::Enrich => match form.build(&self.doc.trip) {
                 Ok(trip) => {
                     self.set_trip(trip);
                     self.enrich();
@@ -153,7 +153,10 @@ impl App {
 
     /// Matches rank by distance to the trip's start place.
     fn search_center(&self) -> Option<Coord> {
-        self.trip.place(&self.trip.start.place).map(|p| p.coord)
+        self.doc
+            .trip
+            .place(&self.doc.trip.start.place)
+            .map(|p| p.coord)
     }
 }
 

@@ -1,5 +1,6 @@
-//! The parts of the planner's state: fixed options, the top-bar status,
-//! each pane's state and the overlays.
+//! The parts of the planner's state: the [`Document`], the [`Planner`] and
+//! the [`Ui`] the app owns, fixed options, the top-bar status, each pane's
+//! state and the overlays.
 
 use std::path::PathBuf;
 
@@ -8,9 +9,68 @@ use chrono::NaiveDate;
 use super::files::Picker;
 use super::live::Live;
 use super::plan::{Readout, RunState};
-use super::recover::RecoveryOffer;
-use crate::tui::action::ResultsView;
+use super::recover::{Recovery, RecoveryOffer};
+use crate::model::Trip;
+use crate::model::validate::Issue;
+use crate::tui::action::{Pane, ResultsView};
 use crate::tui::forms::Form;
+use crate::tui::worker::{Solved, Worker};
+
+/// The document: the trip being edited and what belongs to it.
+pub struct Document {
+    /// The trip being edited.
+    pub trip: Trip,
+    /// Its file, once opened or saved.
+    pub path: Option<PathBuf>,
+    /// The trip as last opened or saved (unsaved changes: `trip != saved`).
+    pub(super) saved: Trip,
+    /// Earlier versions of the trip, oldest first.
+    pub(super) undo: Vec<Trip>,
+    /// The validator's findings for `trip`.
+    pub issues: Vec<Issue>,
+    /// The recovery file of the unsaved edits.
+    pub(super) recovery: Recovery,
+}
+
+/// Solving: the worker, what it is doing for us, and the results.
+pub struct Planner {
+    /// The solver thread (`None` when it could not start).
+    pub(super) worker: Option<Worker>,
+    /// What the worker is doing for us.
+    pub run: RunState,
+    /// The live readout.
+    pub readout: Readout,
+    /// The running job's instance and its newest best route, for live plans.
+    pub live: Live,
+    /// The latest plan.
+    pub plan: Option<Box<Solved>>,
+    /// Best objective seen per trip (by the text of the trip), for the quality readout.
+    pub(super) best_known: Vec<(u64, f64)>,
+}
+
+/// What is on screen: focus, panes, overlays, the status line.
+pub struct Ui {
+    /// The focused pane.
+    pub focus: Pane,
+    /// Trip pane state.
+    pub trip_pane: TripPane,
+    /// Preferences pane state.
+    pub prefs: PrefsPane,
+    /// Solver pane state (the settings of the next solve).
+    pub solver: SolverPane,
+    /// Results pane state.
+    pub results: ResultsPane,
+    /// The open overlay.
+    pub overlay: Option<Overlay>,
+    /// Overlays waiting for the open one to close (e.g. a recovery offer and warnings at start).
+    pub(super) queued: Vec<Overlay>,
+    /// The top-bar message.
+    pub status: Option<Status>,
+    /// The terminal size.
+    pub size: (u16, u16),
+    /// Set when the app should exit.
+    pub quit: bool,
+}
 
 /// Settings fixed for the app's lifetime.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,12 +121,6 @@ pub struct SolverPane {
     pub budget: usize,
     /// Stop when converged (else run the whole budget).
     pub early_stop: bool,
-    /// What the worker is doing for us.
-    pub run: RunState,
-    /// The live readout.
-    pub readout: Readout,
-    /// The running job's instance and its newest best route, for live plans.
-    pub live: Live,
 }
 
 /// The results pane's state.

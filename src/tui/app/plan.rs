@@ -94,28 +94,28 @@ fn trip_key(trip: &crate::model::Trip) -> u64 {
 impl App {
     /// The slider percentages of the trip's weights.
     pub fn percentages(&self) -> [u8; 3] {
-        let p = &self.trip.preferences;
+        let p = &self.doc.trip.preferences;
         sliders::from_weights([p.distance, p.time, p.charge])
     }
 
     /// The solver chosen.
     pub fn solver_name(&self) -> &'static str {
         registry::SOLVERS
-            .get(self.solver.choice)
+            .get(self.ui.solver.choice)
             .map_or("bfd", |e| e.name)
     }
 
     /// Preferences pane actions.
     pub(super) fn on_prefs(&mut self, action: &Action) {
-        let i = self.prefs.selected;
+        let i = self.ui.prefs.selected;
         let pct = self.percentages();
         let new = match action {
             Action::Up => {
-                self.prefs.selected = i.saturating_sub(1);
+                self.ui.prefs.selected = i.saturating_sub(1);
                 return;
             }
             Action::Down => {
-                self.prefs.selected = (i + 1).min(2);
+                self.ui.prefs.selected = (i + 1).min(2);
                 return;
             }
             Action::SliderDown => sliders::nudge(pct, i, -5),
@@ -131,15 +131,15 @@ impl App {
     /// Sets the weights; a change re-plans when the trip can be planned.
     pub(super) fn set_percentages(&mut self, pct: [u8; 3]) {
         let [d, t, c] = sliders::weights(pct);
-        let mut trip = self.trip.clone();
+        let mut trip = self.doc.trip.clone();
         trip.preferences.distance = d;
         trip.preferences.time = t;
         trip.preferences.charge = c;
-        if trip == self.trip {
+        if trip == self.doc.trip {
             return;
         }
         self.set_trip(trip);
-        if self.error_count() == 0 && !self.trip.events.is_empty() {
+        if self.error_count() == 0 && !self.doc.trip.events.is_empty() {
             self.solve();
         }
     }
@@ -147,7 +147,7 @@ impl App {
     /// Solver pane actions.
     pub(super) fn on_solver(&mut self, action: &Action) {
         let n = registry::SOLVERS.len().max(1);
-        let s = &mut self.solver;
+        let s = &mut self.ui.solver;
         match action {
             Action::NextSolver => s.choice = (s.choice + 1) % n,
             Action::PrevSolver => s.choice = (s.choice + n - 1) % n,
@@ -164,18 +164,18 @@ impl App {
         let mut stop = match self.opts.iterations {
             Some(n) => StopRule::iterations(n),
             None => StopRule::time(Duration::from_secs(
-                BUDGETS_S[self.solver.budget.min(BUDGETS_S.len() - 1)],
+                BUDGETS_S[self.ui.solver.budget.min(BUDGETS_S.len() - 1)],
             )),
         };
-        stop.early = self.solver.early_stop.then(Patience::default);
+        stop.early = self.ui.solver.early_stop.then(Patience::default);
         stop
     }
 
     /// What a solve can reuse: the current plan's instance and route when
     /// only the weights changed since (an edit recompiles).
     fn reuse(&self) -> Option<Reuse> {
-        let p = self.plan.as_ref()?;
-        (p.trip != self.trip && same_but_weights(&p.trip, &self.trip)).then(|| Reuse {
+        let p = self.planner.plan.as_ref()?;
+        (p.trip != self.doc.trip && same_but_weights(&p.trip, &self.doc.trip)).then(|| Reuse {
             inst: Arc::clone(&p.inst),
             warm: p.solution.route.clone(),
         })
@@ -190,32 +190,32 @@ impl App {
             ));
             return;
         }
-        if self.trip.events.is_empty() {
+        if self.doc.trip.events.is_empty() {
             self.warn("nothing to plan yet: add events with a");
             return;
         }
         let request = Request {
-            trip: self.trip.clone(),
+            trip: self.doc.trip.clone(),
             solver: self.solver_name().to_string(),
             stop: self.stop_rule(),
             seed: self.opts.seed,
             reuse: self.reuse(),
         };
-        let Some(worker) = self.worker.as_mut() else {
+        let Some(worker) = self.planner.worker.as_mut() else {
             self.warn("the solver thread is not running");
             return;
         };
         let trip = request.trip.clone();
         let job = worker.submit(request);
-        if let Some(p) = self.plan.as_mut() {
+        if let Some(p) = self.planner.plan.as_mut() {
             p.live = false;
         }
-        self.solver.run = RunState::Running { job };
-        self.solver.live = Live {
+        self.planner.run = RunState::Running { job };
+        self.planner.live = Live {
             trip: Some(trip),
             ..Live::default()
         };
-        self.solver.readout = Readout {
+        self.planner.readout = Readout {
             solver: self.solver_name().to_string(),
             ..Readout::default()
         };
@@ -234,14 +234,14 @@ impl App {
 
     /// A worker message: progress and results of the job we wait for.
     pub(super) fn on_worker(&mut self, update: Update) {
-        let RunState::Running { job: current } = self.solver.run else {
+        let RunState::Running { job: current } = self.planner.run else {
             return;
         };
         match update {
-            Update::Compiled { job, inst } if job == current => self.solver.live.inst = Some(inst),
+            Update::Compiled { job, inst } if job == current => self.planner.live.inst = Some(inst),
             Update::Progress { job, event } if job == current => self.on_progress(event),
             Update::Done { job, outcome } if job == current => {
-                self.solver.live = Live::default();
+                self.planner.live = Live::default();
                 self.on_done(outcome)
             }
             _ => {}
@@ -250,7 +250,7 @@ impl App {
 
     fn on_progress(&mut self, event: ProgressEvent) {
         let mask = self.opts.mask_timings;
-        let r = &mut self.solver.readout;
+        let r = &mut self.planner.readout;
         match event {
             ProgressEvent::Started { solver } => r.solver = solver,
             ProgressEvent::Phase { name } => r.phase = name,
@@ -283,7 +283,7 @@ impl App {
                         .push((if mask { iteration as f64 } else { elapsed_s }, objective));
                 }
                 if let Some(route) = route {
-                    self.solver.live.pending = Some(route);
+                    self.planner.live.pending = Some(route);
                     self.flush_live(false);
                 }
             }
@@ -298,7 +298,7 @@ impl App {
                 let f = s.report.cost.objective;
                 let feasible = s.report.violations.is_empty();
                 let key = trip_key(&s.trip);
-                let best = match self.best_known.iter_mut().find(|(k, _)| *k == key) {
+                let best = match self.planner.best_known.iter_mut().find(|(k, _)| *k == key) {
                     Some((_, b)) => {
                         if feasible && f < *b {
                             *b = f;
@@ -307,12 +307,12 @@ impl App {
                     }
                     None => {
                         if feasible {
-                            self.best_known.push((key, f));
+                            self.planner.best_known.push((key, f));
                         }
                         f
                     }
                 };
-                let r = &mut self.solver.readout;
+                let r = &mut self.planner.readout;
                 r.solver = s.solution.solver.clone();
                 r.iteration = s.solution.iterations;
                 r.elapsed_s = s.wall_s;
@@ -334,7 +334,7 @@ impl App {
                         f,
                     ));
                 }
-                self.solver.run = if s.cancelled {
+                self.planner.run = if s.cancelled {
                     RunState::Stopped
                 } else {
                     RunState::Done
@@ -347,7 +347,7 @@ impl App {
                         s.report.violations.len()
                     )
                 };
-                self.plan = Some(s);
+                self.planner.plan = Some(s);
                 if feasible {
                     self.say(note)
                 } else {
@@ -356,14 +356,17 @@ impl App {
             }
             Outcome::Failed(msg) => {
                 self.warn(msg.clone());
-                self.solver.run = RunState::Failed(msg);
+                self.planner.run = RunState::Failed(msg);
             }
-            Outcome::Cancelled => self.solver.run = RunState::Idle,
+            Outcome::Cancelled => self.planner.run = RunState::Idle,
         }
     }
 
     /// True when the plan shown was made for another version of the trip.
     pub fn plan_is_stale(&self) -> bool {
-        self.plan.as_ref().is_some_and(|p| p.trip != self.trip)
+        self.planner
+            .plan
+            .as_ref()
+            .is_some_and(|p| p.trip != self.doc.trip)
     }
 }

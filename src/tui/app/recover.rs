@@ -3,20 +3,22 @@
 //! action, removed on save and on a quit that discards, offered when a trip
 //! is opened and a recovery file newer than it exists.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::SystemTime;
 
 use super::{App, Overlay};
 use crate::model::Trip;
 use crate::tui::action::Action;
 use crate::tui::dirs::Dirs;
-use crate::tui::recovery::{Candidate, Found, Store, differences};
+use crate::tui::recovery::{Candidate, Found, Store, Writer, differences};
 
 /// The app's side of the recovery file.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub(super) struct Recovery {
     /// Where recovery files go (`None`: the platform has no data folder).
     store: Option<Store>,
+    /// The thread that writes them (`None`: no store, or it could not start).
+    writer: Option<Writer>,
     /// The file this session wrote last and the trip in it.
     written: Option<(PathBuf, Trip)>,
     /// The last write error shown (so it is shown once).
@@ -43,8 +45,10 @@ struct Claim {
 impl Recovery {
     /// The recovery side of an app with these folders.
     pub(super) fn new(dirs: Option<&Dirs>) -> Recovery {
+        let store = dirs.map(|d| Store::in_data_dir(&d.data));
         Recovery {
-            store: dirs.map(|d| Store::in_data_dir(&d.data)),
+            writer: store.clone().and_then(|s| Writer::spawn(s).ok()),
+            store,
             ..Recovery::default()
         }
     }
@@ -69,13 +73,14 @@ impl App {
     /// The recovery file of the current trip, if there is a store: the one
     /// this session holds, else the live one.
     pub fn recovery_file(&self) -> Option<PathBuf> {
-        match &self.recovery.claim {
-            Some(c) if c.trip == self.path => Some(c.file.clone()),
+        match &self.doc.recovery.claim {
+            Some(c) if c.trip == self.doc.path => Some(c.file.clone()),
             _ => self
+                .doc
                 .recovery
                 .store
                 .as_ref()
-                .map(|s| s.file(self.path.as_deref())),
+                .map(|s| s.file(self.doc.path.as_deref())),
         }
     }
 
@@ -83,15 +88,15 @@ impl App {
     /// recovery file, claimed; if another planner holds it, a spare of this
     /// session's own (said once). Where locks do not work, the live file.
     fn recovery_target(&mut self, store: &Store) -> PathBuf {
-        if let Some(c) = &self.recovery.claim
-            && c.trip == self.path
+        if let Some(c) = &self.doc.recovery.claim
+            && c.trip == self.doc.path
         {
             return c.file.clone();
         }
-        let live = store.file(self.path.as_deref());
+        let live = store.file(self.doc.path.as_deref());
         let claimed = match store.claim(&live) {
             Ok(Some(lock)) => Some((live.clone(), lock)),
-            Ok(None) => match store.spare(self.path.as_deref()) {
+            Ok(None) => match store.spare(self.doc.path.as_deref()) {
                 Ok((file, lock)) => {
                     self.warn(format!(
                         "this trip is open in another planner too: the unsaved edits here go to {}",
@@ -105,8 +110,8 @@ impl App {
         };
         match claimed {
             Some((file, lock)) => {
-                self.recovery.claim = Some(Claim {
-                    trip: self.path.clone(),
+                self.doc.recovery.claim = Some(Claim {
+                    trip: self.doc.path.clone(),
                     file: file.clone(),
                     _lock: std::sync::Arc::new(lock),
                 });
@@ -116,71 +121,17 @@ impl App {
         }
     }
 
-    /// Brings the recovery file in step with the trip: written when there
-    /// are unsaved edits (only when they changed), removed when there are none.
-    pub(super) fn sync_recovery(&mut self) {
-        if self.quit {
-            return;
-        }
-        let Some(store) = self.recovery.store.clone() else {
-            return;
-        };
-        if !self.dirty() {
-            if let Some((file, _)) = self.recovery.written.take() {
-                self.remove_recovery_file(&file);
-            }
-            return;
-        }
-        let target = self.recovery_target(&store);
-        if matches!(&self.recovery.written, Some((f, t)) if *f == target && *t == self.trip) {
-            return;
-        }
-        match store.write_to(&target, self.path.as_deref(), &self.trip) {
-            Ok(()) => {
-                let file = target;
-                if let Some((old, _)) = self.recovery.written.take()
-                    && old != file
-                {
-                    self.remove_recovery_file(&old);
-                }
-                self.recovery.written = Some((file, self.trip.clone()));
-                self.recovery.error = None;
-            }
-            Err(e) => {
-                let msg = format!(
-                    "cannot write the recovery file {}: {e} (unsaved edits are not protected)",
-                    target.display()
-                );
-                if self.recovery.error.as_ref() != Some(&msg) {
-                    self.warn(msg.clone());
-                    self.recovery.error = Some(msg);
-                }
-            }
-        }
-    }
-
-    /// Removes a recovery file this session wrote; a failure is shown.
-    fn remove_recovery_file(&mut self, file: &Path) {
-        match std::fs::remove_file(file) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => self.warn(format!(
-                "cannot remove the recovery file {}: {e}",
-                file.display()
-            )),
-        }
-    }
-
     /// The trip is about to be replaced: its unsaved edits stay in its
     /// recovery file (said in the status line), which this session lets go.
     pub(super) fn leave_recovery(&mut self) {
         self.sync_recovery();
-        self.recovery.queue.clear();
-        self.recovery.claim = None;
-        if let Some((file, _)) = self.recovery.written.take() {
+        self.flush_recovery();
+        self.doc.recovery.queue.clear();
+        self.doc.recovery.claim = None;
+        if let Some((file, _)) = self.doc.recovery.written.take() {
             self.warn(format!(
                 "the unsaved edits of {} are kept in {}",
-                self.trip.name,
+                self.doc.trip.name,
                 file.display()
             ));
         }
@@ -188,7 +139,7 @@ impl App {
 
     /// Quitting without saving: the recovery file goes.
     pub(super) fn discard_recovery(&mut self) {
-        if let Some((file, _)) = self.recovery.written.take() {
+        if let Some((file, _)) = self.doc.recovery.written.take() {
             self.remove_recovery_file(&file);
         }
     }
@@ -198,26 +149,27 @@ impl App {
     pub fn terminate(&mut self) -> Option<PathBuf> {
         if self.dirty() {
             // Written anew, whatever this session believes is on disk.
-            self.recovery.written = None;
+            self.doc.recovery.written = None;
         }
         self.sync_recovery();
+        self.flush_recovery();
         if let Some(w) = self.worker() {
             w.cancel();
         }
-        self.quit = true;
+        self.ui.quit = true;
         // The session is over: the next planner may take the file.
-        self.recovery.claim = None;
-        self.recovery.written.as_ref().map(|(f, _)| f.clone())
+        self.doc.recovery.claim = None;
+        self.doc.recovery.written.as_ref().map(|(f, _)| f.clone())
     }
 
     /// Looks for recovery files of the trip just opened: offers the newest
     /// one newer than the trip file, moves aside what cannot be read (and
     /// says so), drops those equal to the trip (nothing is lost).
     pub fn check_recovery(&mut self) {
-        let Some(store) = self.recovery.store.clone() else {
+        let Some(store) = self.doc.recovery.store.clone() else {
             return;
         };
-        let path = self.path.clone();
+        let path = self.doc.path.clone();
         let trip_written = path
             .as_ref()
             .and_then(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
@@ -227,6 +179,7 @@ impl App {
         let mut busy = 0;
         for c in store.candidates(path.as_deref()) {
             let ours = self
+                .doc
                 .recovery
                 .claim
                 .as_ref()
@@ -253,7 +206,7 @@ impl App {
                         )),
                     }
                 }
-                Candidate::Found(f) if f.trip == self.trip => {
+                Candidate::Found(f) if f.trip == self.doc.trip => {
                     // The same as the trip: it holds nothing unsaved.
                     let _ = std::fs::remove_file(&f.file);
                 }
@@ -292,7 +245,7 @@ impl App {
         }
         if !offers.is_empty() {
             let first = offers.remove(0);
-            self.recovery.queue = offers;
+            self.doc.recovery.queue = offers;
             self.offer(first);
         }
         if !corrupt.is_empty() {
@@ -303,26 +256,27 @@ impl App {
     /// Shows the dialog for one recovery file.
     fn offer(&mut self, found: Found) {
         let trip_written = self
+            .doc
             .path
             .as_ref()
             .and_then(|p| std::fs::metadata(p).and_then(|m| m.modified()).ok());
-        let mut changes = differences(&self.trip, &found.trip);
+        let mut changes = differences(&self.doc.trip, &found.trip);
         if changes.is_empty() {
             changes.push("the same events; formatting or order of fields differs".into());
         }
         let offer = RecoveryOffer {
             found,
-            trip_path: self.path.clone(),
+            trip_path: self.doc.path.clone(),
             trip_written,
             changes,
-            more: self.recovery.queue.len(),
+            more: self.doc.recovery.queue.len(),
         };
         self.show(Overlay::Recovery(Box::new(offer)));
     }
 
     /// The recovery dialog: restore, discard, or keep for later.
     pub(super) fn on_recovery(&mut self, offer: RecoveryOffer, action: Action) {
-        let Some(store) = self.recovery.store.clone() else {
+        let Some(store) = self.doc.recovery.store.clone() else {
             return;
         };
         let file = offer.found.file.clone();
@@ -330,17 +284,19 @@ impl App {
             Action::RecoverRestore => {
                 self.set_trip(offer.found.trip);
                 self.sync_recovery();
+                self.flush_recovery();
                 let safe = self
+                    .doc
                     .recovery
                     .written
                     .as_ref()
-                    .is_some_and(|(_, t)| *t == self.trip);
+                    .is_some_and(|(_, t)| *t == self.doc.trip);
                 if offer.found.kept && safe {
                     // Its edits are in the live recovery file now.
                     let _ = std::fs::remove_file(&file);
                 }
-                let more = self.recovery.queue.len();
-                self.recovery.queue.clear();
+                let more = self.doc.recovery.queue.len();
+                self.doc.recovery.queue.clear();
                 let rest = if more > 0 {
                     format!(
                         "; {more} more recovery file(s) stay in {}",
@@ -375,16 +331,18 @@ impl App {
                 }
             }
             _ => {
-                self.overlay = Some(Overlay::Recovery(Box::new(offer)));
+                self.ui.overlay = Some(Overlay::Recovery(Box::new(offer)));
                 return;
             }
         }
-        if !self.recovery.queue.is_empty() {
-            let next = self.recovery.queue.remove(0);
+        if !self.doc.recovery.queue.is_empty() {
+            let next = self.doc.recovery.queue.remove(0);
             self.offer(next);
         }
     }
 }
+
+mod write;
 
 #[cfg(test)]
 mod tests;

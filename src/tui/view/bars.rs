@@ -31,10 +31,11 @@ impl Widget for TopBar<'_> {
         buf.set_style(area, bar);
         let width = area.width as usize;
         let full = app
+            .doc
             .path
             .as_ref()
             .map_or("(not saved)".to_string(), |p| p.display().to_string());
-        let short = app.path.as_ref().map_or(full.clone(), |p| {
+        let short = app.doc.path.as_ref().map_or(full.clone(), |p| {
             p.file_name()
                 .map_or(full.clone(), |n| n.to_string_lossy().into_owned())
         });
@@ -42,12 +43,13 @@ impl Widget for TopBar<'_> {
         // The message wins: when it does not fit, the file shows by its name
         // only, then trip and file give way to it altogether.
         let status_w = app
+            .ui
             .status
             .as_ref()
             .map_or(0, |s| s.text.chars().count() + 3);
         let variants = [
-            (format!("│ {} ", app.trip.name), format!("│ {full}")),
-            (format!("│ {} ", app.trip.name), format!("│ {short}")),
+            (format!("│ {} ", app.doc.trip.name), format!("│ {full}")),
+            (format!("│ {} ", app.doc.trip.name), format!("│ {short}")),
             (String::new(), String::new()),
         ];
         let fits = |(n, f): &(String, String)| {
@@ -67,7 +69,7 @@ impl Widget for TopBar<'_> {
             spans.push(Span::styled(modified, bar.fg(Color::Yellow)));
         }
         let used: usize = spans.iter().map(|s| s.content.chars().count()).sum();
-        if let Some(st) = &app.status {
+        if let Some(st) = &app.ui.status {
             let room = width.saturating_sub(used + 4);
             let style = if st.error {
                 bar.bg(Color::Red).add_modifier(Modifier::BOLD)
@@ -110,7 +112,7 @@ pub fn tab_spans(area: Rect) -> Vec<(Pane, u16, u16)> {
 
 impl Widget for Tabs<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let focus = self.app.focus;
+        let focus = self.app.ui.focus;
         let mut spans = Vec::new();
         for (i, p) in Pane::ALL.iter().enumerate() {
             let on = *p == focus
@@ -129,12 +131,12 @@ impl Widget for Tabs<'_> {
             spans.push(Span::styled(format!(" {} {} ", i + 1, p.title()), style));
             spans.push(Span::raw(" "));
         }
-        let run = match &self.app.solver.run {
+        let run = match &self.app.planner.run {
             RunState::Running { .. } => {
-                format!("solving {:.0}%", self.app.solver.readout.estimate * 100.0)
+                format!("solving {:.0}%", self.app.planner.readout.estimate * 100.0)
             }
             RunState::Failed(_) => "solver failed".into(),
-            _ => self.app.plan.as_ref().map_or(String::new(), |p| {
+            _ => self.app.planner.plan.as_ref().map_or(String::new(), |p| {
                 format!("f {:.4}", p.report.cost.objective)
             }),
         };

@@ -354,7 +354,7 @@ fn help_lines(app: &App) -> Vec<Line<'static>> {
 
 /// Draws the open overlay, if any; where the text cursor goes, if it has a text field.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Option<(u16, u16)> {
-    match &app.overlay {
+    match &app.ui.overlay {
         None => None,
         Some(Overlay::Help { scroll }) => {
             let lines = help_lines(app);
@@ -385,7 +385,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Option<(u16, u16)> {
                 .map(|(k, a)| format!("{k} {}", a.label()))
                 .collect();
             let text = vec![
-                Line::from(format!("{} has unsaved changes.", app.trip.name)),
+                Line::from(format!("{} has unsaved changes.", app.doc.trip.name)),
                 Line::from(""),
                 Line::styled(keys.join(" · "), Style::new().fg(Color::Yellow)),
             ];

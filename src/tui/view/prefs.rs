@@ -58,14 +58,14 @@ impl<'a> PrefsView<'a> {
 impl Widget for &PrefsView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.app;
-        let focused = app.focus == Pane::Prefs;
+        let focused = app.ui.focus == Pane::Prefs;
         let block = pane_block(Pane::Prefs, focused, "weights");
         let inner = block.inner(area);
         block.render(area, buf);
         let pct = app.percentages();
         let colors = [Color::Green, Color::Blue, Color::Yellow];
         for (i, name) in NAMES.iter().enumerate().take(inner.height as usize) {
-            let sel = i == app.prefs.selected;
+            let sel = i == app.ui.prefs.selected;
             let mark = if sel && focused { "▶" } else { " " };
             let label_style = if sel {
                 Style::new().add_modifier(Modifier::BOLD)

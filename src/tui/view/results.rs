@@ -42,7 +42,7 @@ impl<'a> ResultsView<'a> {
             if x + w > area.x + area.width {
                 break;
             }
-            let style = if v == self.app.results.view {
+            let style = if v == self.app.ui.results.view {
                 Style::new()
                     .bg(Color::Cyan)
                     .fg(Color::Black)
@@ -68,19 +68,19 @@ impl Widget for &ResultsView<'_> {
         let app = self.app;
         let stale = if app.plan_is_stale() {
             "stale: the trip changed"
-        } else if app.plan.as_ref().is_some_and(|p| p.live) {
+        } else if app.planner.plan.as_ref().is_some_and(|p| p.live) {
             "improving…"
         } else {
             ""
         };
-        let block = pane_block(Pane::Results, app.focus == Pane::Results, stale);
+        let block = pane_block(Pane::Results, app.ui.focus == Pane::Results, stale);
         let inner = block.inner(area);
         block.render(area, buf);
         if inner.height < 2 {
             return;
         }
         self.render_tabs(Rect { height: 1, ..inner }, buf);
-        let Some(plan) = app.plan.as_ref() else {
+        let Some(plan) = app.planner.plan.as_ref() else {
             let msg = if app.busy() {
                 "planning…"
             } else {
@@ -131,11 +131,11 @@ impl Widget for &ResultsView<'_> {
         if body.height == 0 {
             return;
         }
-        match app.results.view {
+        match app.ui.results.view {
             View::Timeline => {
-                (&timeline::Timeline::new(plan, app.results.scroll)).render(body, buf)
+                (&timeline::Timeline::new(plan, app.ui.results.scroll)).render(body, buf)
             }
-            View::Legs => (&legs::Legs::new(plan, app.results.scroll)).render(body, buf),
+            View::Legs => (&legs::Legs::new(plan, app.ui.results.scroll)).render(body, buf),
             View::Map => (&map::RouteMap::new(plan)).render(body, buf),
         }
     }

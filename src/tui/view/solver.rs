@@ -32,7 +32,7 @@ impl<'a> SolverView<'a> {
             Some(n) => format!("{n} iterations"),
             None => format!(
                 "{} s",
-                BUDGETS_S[app.solver.budget.min(BUDGETS_S.len() - 1)]
+                BUDGETS_S[app.ui.solver.budget.min(BUDGETS_S.len() - 1)]
             ),
         };
         Line::from(vec![
@@ -43,7 +43,7 @@ impl<'a> SolverView<'a> {
             ),
             Span::raw(" ▶  budget "),
             Span::styled(budget, Style::new().add_modifier(Modifier::BOLD)),
-            Span::raw(if app.solver.early_stop {
+            Span::raw(if app.ui.solver.early_stop {
                 ""
             } else {
                 ", all of it"
@@ -53,8 +53,8 @@ impl<'a> SolverView<'a> {
 
     fn state_line(&self) -> (String, Style) {
         let app = self.app;
-        let r = &app.solver.readout;
-        match &app.solver.run {
+        let r = &app.planner.readout;
+        match &app.planner.run {
             RunState::Idle => (
                 "idle: s plans the trip".into(),
                 Style::new().fg(Color::Gray),
@@ -78,7 +78,7 @@ impl<'a> SolverView<'a> {
 
     fn readout_lines(&self) -> Vec<String> {
         let app = self.app;
-        let r = &app.solver.readout;
+        let r = &app.planner.readout;
         let elapsed = if app.opts.mask_timings {
             "–".to_string()
         } else {
@@ -118,7 +118,7 @@ impl<'a> SolverView<'a> {
     }
 
     fn render_chart(&self, area: Rect, buf: &mut Buffer) {
-        let r = &self.app.solver.readout;
+        let r = &self.app.planner.readout;
         let h = &r.history;
         let mask = self.app.opts.mask_timings;
         // The line runs on to "now": the elapsed time (iterations in the replay).
@@ -180,7 +180,7 @@ impl<'a> SolverView<'a> {
 impl Widget for &SolverView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.app;
-        let block = pane_block(Pane::Solver, app.focus == Pane::Solver, "");
+        let block = pane_block(Pane::Solver, app.ui.focus == Pane::Solver, "");
         let inner = block.inner(area);
         block.render(area, buf);
         let w = inner.width as usize;
@@ -202,7 +202,7 @@ impl Widget for &SolverView<'_> {
         line(self.choice_line(), buf);
         let (state, style) = self.state_line();
         if app.busy() && inner.height > 2 {
-            let pct = (app.solver.readout.estimate * 100.0)
+            let pct = (app.planner.readout.estimate * 100.0)
                 .round()
                 .clamp(0.0, 100.0) as u16;
             let r = Rect {

@@ -68,10 +68,10 @@ pub fn event_at(app: &App, area: Rect, y: u16) -> Option<usize> {
     if y < list.y || y >= list.y + list.height {
         return None;
     }
-    let all = rows(&app.trip);
+    let all = rows(&app.doc.trip);
     let sel_row = all
         .iter()
-        .position(|r| *r == Row::Event(app.trip_pane.selected))
+        .position(|r| *r == Row::Event(app.ui.trip_pane.selected))
         .unwrap_or(0);
     let first = scroll(sel_row, list.height as usize);
     match all.get(first + (y - list.y) as usize) {
@@ -82,8 +82,9 @@ pub fn event_at(app: &App, area: Rect, y: u16) -> Option<usize> {
 
 /// The problems shown under the list: the selected event's, else the trip's.
 fn shown_problems(app: &App) -> Vec<&Issue> {
-    let sel = format!("event[{}]", app.trip_pane.selected);
+    let sel = format!("event[{}]", app.ui.trip_pane.selected);
     let mine: Vec<&Issue> = app
+        .doc
         .issues
         .iter()
         .filter(|i| {
@@ -94,7 +95,8 @@ fn shown_problems(app: &App) -> Vec<&Issue> {
     if !mine.is_empty() {
         return mine;
     }
-    app.issues
+    app.doc
+        .issues
         .iter()
         .filter(|i| !i.field.starts_with("event["))
         .collect()
@@ -117,7 +119,7 @@ impl<'a> TripView<'a> {
     }
 
     fn render_summary(&self, area: Rect, buf: &mut Buffer) {
-        let t = &self.app.trip;
+        let t = &self.app.doc.trip;
         let v = &t.vehicle;
         let end = match t.end_latest() {
             Some(l) => format!("{} by {}", t.end_place(), when(l)),
@@ -126,7 +128,7 @@ impl<'a> TripView<'a> {
         let dim = Style::new().fg(Color::Gray);
         let l1 = format!("{} {} → {end}", t.start.place, when(t.start.at));
         let errors = self.app.error_count();
-        let warnings = self.app.issues.len() - errors;
+        let warnings = self.app.doc.issues.len() - errors;
         let l2 = format!(
             "car {:.0}/{:.0} km, reserve {:.0} · {} stations",
             v.range_km,
@@ -163,8 +165,8 @@ impl<'a> TripView<'a> {
 
     fn render_list(&self, area: Rect, buf: &mut Buffer) {
         let app = self.app;
-        let all = rows(&app.trip);
-        if app.trip.events.is_empty() && area.height > 1 {
+        let all = rows(&app.doc.trip);
+        if app.doc.trip.events.is_empty() && area.height > 1 {
             let hint = "no events yet: a adds one, t sets start and end, p the places";
             let r = Rect {
                 y: area.y + 1,
@@ -179,10 +181,10 @@ impl<'a> TripView<'a> {
         }
         let sel_row = all
             .iter()
-            .position(|r| *r == Row::Event(app.trip_pane.selected))
+            .position(|r| *r == Row::Event(app.ui.trip_pane.selected))
             .unwrap_or(0);
         let first = scroll(sel_row, area.height as usize);
-        let focused = app.focus == Pane::Trip;
+        let focused = app.ui.focus == Pane::Trip;
         for (k, row) in all
             .iter()
             .skip(first)
@@ -196,7 +198,7 @@ impl<'a> TripView<'a> {
             };
             match *row {
                 Row::Day(n) => {
-                    let date = day_start(&app.trip, n)
+                    let date = day_start(&app.doc.trip, n)
                         .map(|d| d.format(" · %a %d %b").to_string())
                         .unwrap_or_default();
                     let text = format!("Day {n}{date}");
@@ -207,7 +209,7 @@ impl<'a> TripView<'a> {
                     .render(r, buf);
                 }
                 Row::Event(i) => {
-                    let selected = i == app.trip_pane.selected && app.overlay.is_none();
+                    let selected = i == app.ui.trip_pane.selected && app.ui.overlay.is_none();
                     let line = self.event_line(i, r.width as usize, selected && focused);
                     line.render(r, buf);
                 }
@@ -217,8 +219,8 @@ impl<'a> TripView<'a> {
 
     fn event_line(&self, i: usize, width: usize, highlight: bool) -> Line<'static> {
         let app = self.app;
-        let e = &app.trip.events[i];
-        let flagged = app.issues.iter().any(|is| {
+        let e = &app.doc.trip.events[i];
+        let flagged = app.doc.issues.iter().any(|is| {
             is.severity == Severity::Error
                 && is
                     .field
@@ -227,7 +229,7 @@ impl<'a> TripView<'a> {
         });
         let mark = if flagged {
             "!"
-        } else if i == app.trip_pane.selected {
+        } else if i == app.ui.trip_pane.selected {
             ">"
         } else {
             " "
@@ -251,6 +253,7 @@ impl<'a> TripView<'a> {
     fn planned_begin(&self, i: usize) -> Option<NaiveDateTime> {
         let plan = self
             .app
+            .planner
             .plan
             .as_ref()
             .filter(|_| !self.app.plan_is_stale())?;
@@ -283,8 +286,12 @@ impl<'a> TripView<'a> {
 impl Widget for &TripView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.app;
-        let n = app.trip.events.len();
-        let block = pane_block(Pane::Trip, app.focus == Pane::Trip, &format!("{n} events"));
+        let n = app.doc.trip.events.len();
+        let block = pane_block(
+            Pane::Trip,
+            app.ui.focus == Pane::Trip,
+            &format!("{n} events"),
+        );
         let inner = block.inner(area);
         block.render(area, buf);
         if inner.height == 0 {

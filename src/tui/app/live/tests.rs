@@ -65,8 +65,8 @@ fn lookup(name: &str) -> Option<Box<dyn Solver + Send + Sync>> {
 
 fn app_with(lookup: crate::tui::worker::Lookup) -> App {
     let mut a = App::with_solvers(options(), Keymap::default(), None, lookup);
-    a.trip = two_days();
-    a.saved = a.trip.clone();
+    a.doc.trip = two_days();
+    a.doc.saved = a.doc.trip.clone();
     a.revalidate();
     a
 }
@@ -96,11 +96,11 @@ fn the_first_plan_is_on_screen_while_the_solver_still_runs() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     GATE.store(false, Ordering::SeqCst);
     let mut a = app_with(lookup);
-    a.solver.choice = solve::registry::position("bfd").expect("bfd is registered");
+    a.ui.solver.choice = solve::registry::position("bfd").expect("bfd is registered");
     a.update(Action::Solve);
-    pump(&mut a, |a| a.solver.live.shown());
+    pump(&mut a, |a| a.planner.live.shown());
     assert!(a.busy(), "the solver is still running");
-    let plan = a.plan.as_ref().expect("a live plan");
+    let plan = a.planner.plan.as_ref().expect("a live plan");
     assert!(plan.live);
     assert_eq!(plan.report.stops.len(), 5);
     let text = screen(&a);
@@ -108,8 +108,8 @@ fn the_first_plan_is_on_screen_while_the_solver_still_runs() {
     assert!(text.contains("Dentist"), "{text}");
     GATE.store(true, Ordering::SeqCst);
     pump(&mut a, |a| !a.busy());
-    assert_eq!(a.solver.run, RunState::Done);
-    let plan = a.plan.as_ref().expect("the final plan");
+    assert_eq!(a.planner.run, RunState::Done);
+    let plan = a.planner.plan.as_ref().expect("the final plan");
     assert!(!plan.live);
     assert!(plan.plan.is_some(), "the final plan has its plan JSON");
     assert!(!screen(&a).contains("improving…"));
@@ -120,17 +120,17 @@ fn a_slider_nudge_keeps_the_normalisers_and_starts_from_the_plan() {
     let mut a = app_with(solve::registry::by_name);
     a.update(Action::Solve);
     pump(&mut a, |a| !a.busy());
-    let first = a.plan.as_ref().expect("a plan").inst.clone();
+    let first = a.planner.plan.as_ref().expect("a plan").inst.clone();
     a.update(Action::Focus(Pane::Prefs));
     a.update(Action::SliderUp);
     assert!(a.busy(), "a slider change re-plans");
     pump(&mut a, |a| !a.busy());
-    let second = a.plan.as_ref().expect("a plan");
+    let second = a.planner.plan.as_ref().expect("a plan");
     assert_eq!(second.inst.norm, first.norm, "normalisers kept");
     assert_ne!(second.inst.weights, first.weights, "weights changed");
-    assert_eq!(second.trip, a.trip);
+    assert_eq!(second.trip, a.doc.trip);
     // Recompiled from scratch, the normalisers follow the new weights' BFD plan.
-    let fresh = solve::prepare(&a.trip).expect("compiles");
+    let fresh = solve::prepare(&a.doc.trip).expect("compiles");
     assert_eq!(fresh.weights, second.inst.weights);
 }
 
@@ -178,11 +178,11 @@ place = "nuremberg"
 fn a_plan_exported_from_the_planner_has_the_diagnostics() {
     let dir = tempfile::tempdir().expect("temp dir");
     let mut a = app_with(solve::registry::by_name);
-    a.trip = crate::io::parse(INFEASIBLE, "too-far.toml")
+    a.doc.trip = crate::io::parse(INFEASIBLE, "too-far.toml")
         .expect("loads")
         .trip;
     a.revalidate();
-    assert_eq!(a.error_count(), 0, "{:?}", a.issues);
+    assert_eq!(a.error_count(), 0, "{:?}", a.doc.issues);
     a.update(Action::Solve);
     pump(&mut a, |a| !a.busy());
     let out = dir.path().join("too-far.plan.json");
@@ -192,7 +192,7 @@ fn a_plan_exported_from_the_planner_has_the_diagnostics() {
         serde_json::from_str(&std::fs::read_to_string(&out).expect("written")).expect("JSON");
     assert_eq!(json["status"], "infeasible");
     let diagnostics = json["diagnostics"].as_array().expect("a list");
-    let inst = solve::prepare(&a.trip).expect("compiles");
+    let inst = solve::prepare(&a.doc.trip).expect("compiles");
     let expected = solve::diagnose::diagnose(&inst);
     assert!(!expected.is_empty());
     for reason in &expected {

@@ -23,7 +23,7 @@ fn app(dir: &Path) -> App {
         Some(Dirs::single(dir.to_path_buf())),
     );
     let trip = crate::io::parse_allowing(ERRANDS, "errands.toml", &["E045"]).expect("trip");
-    a.trip = trip.trip;
+    a.doc.trip = trip.trip;
     a.revalidate();
     a
 }
@@ -35,7 +35,7 @@ fn type_text(a: &mut App, s: &str) {
 }
 
 fn close_message(a: &mut App) -> Vec<String> {
-    match a.overlay.take() {
+    match a.ui.overlay.take() {
         Some(Overlay::Message { lines, .. }) => lines,
         other => panic!("no message: {other:?}"),
     }
@@ -45,16 +45,20 @@ fn close_message(a: &mut App) -> Vec<String> {
 fn the_enrich_key_resolves_the_trip_and_undo_brings_it_back() {
     let dir = tempfile::tempdir().expect("tempdir");
     let mut a = app(dir.path());
-    let before = a.trip.clone();
-    assert!(a.issues.iter().any(|i| i.code == "E045"));
+    let before = a.doc.trip.clone();
+    assert!(a.doc.issues.iter().any(|i| i.code == "E045"));
     a.update(Action::Enrich);
     let lines = close_message(&mut a);
     assert_eq!(lines[0], "groceries: 3 candidate(s)");
     assert_eq!(lines[1], "11 station(s) added, 1 already in the trip");
-    assert!(a.issues.iter().all(|i| !i.is_error()), "{:?}", a.issues);
-    assert_eq!(a.trip.stations.len(), 12);
+    assert!(
+        a.doc.issues.iter().all(|i| !i.is_error()),
+        "{:?}",
+        a.doc.issues
+    );
+    assert_eq!(a.doc.trip.stations.len(), 12);
     a.update(Action::Undo);
-    assert_eq!(a.trip, before);
+    assert_eq!(a.doc.trip, before);
 }
 
 #[test]
@@ -77,7 +81,7 @@ fn the_where_line_searches_the_index_and_keeps_the_source() {
     let mut a = app(dir.path());
     // Edit the office (event 0): focus its where-line, type a name, search.
     a.update(Action::EditEvent);
-    let Some(Overlay::Form(form)) = &a.overlay else {
+    let Some(Overlay::Form(form)) = &a.ui.overlay else {
         panic!("no form");
     };
     let where_at = form
@@ -91,22 +95,22 @@ fn the_where_line_searches_the_index_and_keeps_the_source() {
     a.update(Action::ClearField);
     type_text(&mut a, "café");
     a.update(Action::SearchPlace);
-    let Some(Overlay::Form(form)) = &a.overlay else {
+    let Some(Overlay::Form(form)) = &a.ui.overlay else {
         panic!("no form");
     };
     let list = form.places.as_ref().expect("a match list");
     assert_eq!(list.hits.len(), 1);
     assert_eq!(list.hits[0].name, "Café Zentral");
     a.update(Action::Submit); // picks
-    let Some(Overlay::Form(form)) = &a.overlay else {
+    let Some(Overlay::Form(form)) = &a.ui.overlay else {
         panic!("no form");
     };
     assert!(form.places.is_none());
     assert_eq!(form.value("where.0"), "Café Zentral @ 48.0101, 11.0099");
     a.update(Action::Submit); // keeps the edit
-    assert!(a.overlay.is_none(), "{:?}", a.overlay);
-    let Location::Candidates(cs) = a.trip.events[0].location() else {
-        panic!("{:?}", a.trip.events[0].location());
+    assert!(a.ui.overlay.is_none(), "{:?}", a.ui.overlay);
+    let Location::Candidates(cs) = a.doc.trip.events[0].location() else {
+        panic!("{:?}", a.doc.trip.events[0].location());
     };
     assert_eq!(cs[0].source.as_deref(), Some("osm:node/303"));
     assert!(matches!(cs[0].site, Site::Coord(c) if c.lat == 48.0101));
@@ -116,10 +120,10 @@ fn the_where_line_searches_the_index_and_keeps_the_source() {
 fn a_category_where_line_round_trips_through_the_form() {
     let dir = tempfile::tempdir().expect("tempdir");
     let mut a = app(dir.path());
-    let before = a.trip.clone();
-    a.trip_pane.selected = 1;
+    let before = a.doc.trip.clone();
+    a.ui.trip_pane.selected = 1;
     a.update(Action::EditEvent);
-    let Some(Overlay::Form(form)) = &a.overlay else {
+    let Some(Overlay::Form(form)) = &a.ui.overlay else {
         panic!("no form");
     };
     assert_eq!(
@@ -129,8 +133,8 @@ fn a_category_where_line_round_trips_through_the_form() {
     // Enter twice: the E045 error is shown, the second Enter keeps the edit.
     a.update(Action::Submit);
     a.update(Action::Submit);
-    assert!(a.overlay.is_none(), "{:?}", a.overlay);
-    assert_eq!(a.trip, before);
+    assert!(a.ui.overlay.is_none(), "{:?}", a.ui.overlay);
+    assert_eq!(a.doc.trip, before);
     // Ctrl-R in the form enriches.
     a.update(Action::EditEvent);
     a.update(Action::Enrich);
@@ -139,8 +143,8 @@ fn a_category_where_line_round_trips_through_the_form() {
     // The enriched candidates keep their sources through another edit.
     a.update(Action::EditEvent);
     a.update(Action::Submit);
-    let Location::Candidates(cs) = a.trip.events[1].location() else {
-        panic!("{:?}", a.trip.events[1].location());
+    let Location::Candidates(cs) = a.doc.trip.events[1].location() else {
+        panic!("{:?}", a.doc.trip.events[1].location());
     };
     assert_eq!(cs[1].source.as_deref(), Some("osm:node/200"));
 }
