@@ -12,6 +12,7 @@ pub mod alns;
 pub mod bfd;
 mod context;
 pub mod diagnose;
+pub mod exact;
 pub mod hybrid;
 pub mod mip;
 pub mod moves;

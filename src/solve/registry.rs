@@ -7,7 +7,7 @@
 
 mod params;
 
-use super::{Solver, bfd, mip};
+use super::{Solver, bfd, exact, mip};
 
 /// A solver ready to run on any thread.
 pub type Built = Box<dyn Solver + Send + Sync>;
@@ -89,6 +89,13 @@ pub const SOLVERS: &[Entry] = &[
         about: "the paper's MIP, solved by HiGHS from a warm start",
         params: &[],
         build: |p| params::build_plain(p, Box::new(mip::Mip)),
+    },
+    Entry {
+        name: "exact",
+        label: "exact",
+        about: "column generation over day routes for the bound, then the MIP",
+        params: &[],
+        build: |p| params::build_plain(p, Box::new(exact::Exact::default())),
     },
     Entry {
         name: "tabu",

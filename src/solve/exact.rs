@@ -1,0 +1,180 @@
+//! The exact solver `--solver exact` (docs/mip.md, "Day routes"): a
+//! set-partitioning model over *segment routes* (the week cut by fixed
+//! events and separators), whose LP is solved by column generation at the
+//! root with labelling over time windows and charging (ng-routes). Its
+//! Lagrangian bound is a lower bound on f that does not split events
+//! between days. The plan comes from the warm start, the integer master
+//! over the generated routes, then the paper's MIP (`mip`) with the time
+//! left, warm-started from the best plan; the bound reported is the better
+//! of the two. Every plan is re-scored by the evaluator.
+
+mod cg;
+mod column;
+mod master;
+mod pricing;
+mod segments;
+
+use std::time::Instant;
+
+pub use cg::{CgOptions, CgOutcome, root};
+
+use super::mip::{MipOptions, MipStatus, solve_exact};
+use super::{Context, ProgressEvent, Solution, Solver, bfd};
+use crate::eval::{Stop, evaluate};
+use crate::instance::Instance;
+
+/// Relative gap at which a plan counts as proven (the MIP's).
+const PROVEN_GAP: f64 = 1e-6;
+
+/// True when `bound` proves `objective` optimal.
+pub fn proves(objective: f64, bound: f64) -> bool {
+    objective - bound <= PROVEN_GAP * objective.abs().max(1e-9)
+}
+
+/// The exact solver: root column generation, then the MIP.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exact {
+    /// Limits of the column generation (its deadline is set per solve).
+    pub cg: CgOptions,
+    /// Share of the time limit the column generation may use.
+    pub cg_share: f64,
+}
+
+impl Default for Exact {
+    fn default() -> Self {
+        Exact {
+            cg: CgOptions::default(),
+            cg_share: 0.5,
+        }
+    }
+}
+
+impl Solver for Exact {
+    fn name(&self) -> String {
+        "exact".into()
+    }
+
+    fn solve(&self, inst: &Instance, ctx: &mut Context) -> Solution {
+        self.improve(inst, ctx, bfd::bfd_route(inst))
+    }
+
+    fn improve(&self, inst: &Instance, ctx: &mut Context, warm: Vec<Stop>) -> Solution {
+        ctx.progress.report(ProgressEvent::Started {
+            solver: self.name(),
+        });
+        let mut best = (warm.clone(), evaluate(inst, &warm));
+        let new_best = |ctx: &Context, route: &[Stop], objective: f64| {
+            ctx.progress.report(ProgressEvent::NewBest {
+                iteration: 0,
+                objective,
+                feasible: true,
+                elapsed_s: ctx.elapsed_s(),
+                route: Some(route.to_vec()),
+            });
+        };
+        if best.1.feasible() {
+            new_best(ctx, &best.0, best.1.objective);
+        }
+        ctx.progress.report(ProgressEvent::Phase {
+            name: "exact: column generation".into(),
+        });
+        let mut opts = self.cg;
+        opts.deadline = ctx
+            .time_left()
+            .map(|l| Instant::now() + l.mul_f64(self.cg_share.clamp(0.0, 1.0)));
+        let upper = best.1.feasible().then_some(best.1.objective);
+        let cg = root(inst, &warm, upper, &opts, &ctx.cancel);
+        if let Some((route, cost)) = &cg.plan {
+            if !best.1.feasible() || cost.objective < best.1.objective {
+                best = (route.clone(), *cost);
+                new_best(ctx, route, cost.objective);
+            }
+        }
+        let mut stats = cg_stats(&cg);
+        let mut bound = cg.bound;
+        if let Some(b) = bound {
+            ctx.progress.report(ProgressEvent::Bound {
+                bound: b,
+                elapsed_s: ctx.elapsed_s(),
+            });
+        }
+        let proven = |bound: Option<f64>, best: &(Vec<Stop>, crate::eval::Cost)| {
+            best.1.feasible() && bound.is_some_and(|b| proves(best.1.objective, b))
+        };
+        let mut iterations = cg.rounds as u64;
+        let mut optimal = proven(bound, &best);
+        if !optimal && !ctx.cancelled() {
+            ctx.progress.report(ProgressEvent::Phase {
+                name: "exact: mip".into(),
+            });
+            let out = solve_exact(inst, Some(&best.0), &MipOptions::from_context(ctx), ctx);
+            if let (Some(r), Some(c)) = (&out.route, out.cost) {
+                if c.feasible() && (!best.1.feasible() || c.objective < best.1.objective) {
+                    best = (r.clone(), c);
+                }
+            }
+            if matches!(out.status, MipStatus::Optimal | MipStatus::Feasible) {
+                bound = match (bound, out.bound) {
+                    (Some(a), Some(b)) => Some(a.max(b)),
+                    (a, b) => a.or(b),
+                };
+            }
+            optimal = (out.status == MipStatus::Optimal && ctx.stop.early.is_none())
+                || proven(bound, &best);
+            iterations += out.nodes;
+            stats.extend(
+                out.stats()
+                    .into_iter()
+                    .map(|(k, v)| (format!("mip_{k}"), v)),
+            );
+        }
+        ctx.progress.report(ProgressEvent::Finished);
+        let bound = bound
+            .filter(|_| best.1.feasible())
+            .map(|b| b.min(best.1.objective));
+        stats.insert(
+            0,
+            (
+                "status".into(),
+                if optimal {
+                    "optimal"
+                } else {
+                    "feasible at limit"
+                }
+                .into(),
+            ),
+        );
+        if let Some(b) = bound {
+            stats.push(("bound".into(), format!("{b:.9}")));
+        }
+        Solution {
+            route: best.0,
+            cost: best.1,
+            optimal: optimal && best.1.feasible(),
+            bound,
+            iterations,
+            solver: self.name(),
+            stats,
+        }
+    }
+}
+
+/// The column generation's statistics.
+fn cg_stats(cg: &CgOutcome) -> Vec<(String, String)> {
+    let mut s = vec![
+        ("cg_rounds".to_string(), cg.rounds.to_string()),
+        ("cg_columns".to_string(), cg.columns.to_string()),
+        ("cg_labels".to_string(), cg.labels.to_string()),
+        ("cg_converged".to_string(), cg.converged.to_string()),
+    ];
+    if let Some(b) = cg.bound {
+        s.push(("cg_bound".into(), format!("{b:.9}")));
+    }
+    if let Some(v) = cg.lp {
+        s.push(("cg_lp".into(), format!("{v:.9}")));
+    }
+    if let Some(n) = &cg.note {
+        s.push(("cg_note".into(), n.clone()));
+    }
+    s
+}

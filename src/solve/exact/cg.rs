@@ -1,0 +1,215 @@
+//! Column generation at the root: the restricted master's LP, pricing per
+//! segment, and the best Lagrangian bound seen (valid at every round whose
+//! pricing ran to the end, not only at convergence).
+
+use std::collections::HashSet;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use super::column::{self, Column};
+use super::master::{self, Layout};
+use super::pricing::{self, neighbourhoods};
+use super::segments::{self, Segment};
+use crate::eval::{Cost, Stop, evaluate};
+use crate::instance::{Instance, NEVER_AFTER, Secs};
+
+/// Limits of the root column generation (all deterministic but the deadline).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CgOptions {
+    /// Rounds (master LP + pricing of every segment) at most.
+    pub max_rounds: usize,
+    /// Labels per pricing call at most; a call stopped by it gives no bound.
+    pub max_labels: usize,
+    /// ng neighbourhood size.
+    pub ng: usize,
+    /// Routes added per segment and round at most.
+    pub keep: usize,
+    /// Stop here (the bound so far stays valid).
+    pub deadline: Option<Instant>,
+}
+
+impl Default for CgOptions {
+    fn default() -> Self {
+        CgOptions {
+            max_rounds: 400,
+            max_labels: 400_000,
+            ng: 8,
+            keep: 20,
+            deadline: None,
+        }
+    }
+}
+
+/// What the root column generation found.
+#[derive(Debug, Clone, Default)]
+pub struct CgOutcome {
+    /// A proven lower bound on f (`None`: no pricing round ran to the end).
+    pub bound: Option<f64>,
+    /// The last restricted master LP value.
+    pub lp: Option<f64>,
+    /// No route of negative reduced cost is left (the LP bound is reached).
+    pub converged: bool,
+    /// Rounds run.
+    pub rounds: usize,
+    /// Columns generated (the warm start's included).
+    pub columns: usize,
+    /// Labels created in all pricing calls.
+    pub labels: usize,
+    /// The best plan the integer master over the columns gave (evaluated).
+    pub plan: Option<(Vec<Stop>, Cost)>,
+    /// Why no bound could be computed, if so.
+    pub note: Option<String>,
+}
+
+/// Root column generation from the plan `warm` (its objective `upper`
+/// when feasible), stopped by `opts` or `cancel`.
+pub fn root(
+    inst: &Instance,
+    warm: &[Stop],
+    upper: Option<f64>,
+    opts: &CgOptions,
+    cancel: &AtomicBool,
+) -> CgOutcome {
+    let mut out = CgOutcome::default();
+    if let Some(why) = segments::decline(inst) {
+        out.note = Some(format!("declined: {why}"));
+        return out;
+    }
+    let segs = segments::segments(inst);
+    let lay = Layout::new(inst, &segs);
+    let ng = neighbourhoods(inst, opts.ng);
+    let (horizons, capped) = horizons(inst, &segs, upper);
+    let mut cols: Vec<Column> = Vec::new();
+    let mut seen: HashSet<(usize, usize, Vec<Stop>)> = HashSet::new();
+    let mut push = |cols: &mut Vec<Column>, c: Column| {
+        if seen.insert((c.seg, c.entry, c.stops.clone())) {
+            cols.push(c);
+            true
+        } else {
+            false
+        }
+    };
+    if let Some(split) = column::split(inst, &segs, warm) {
+        for c in split {
+            push(&mut cols, c);
+        }
+    }
+    let left = |opts: &CgOptions| {
+        opts.deadline.map_or(1e9, |d| {
+            d.saturating_duration_since(Instant::now()).as_secs_f64()
+        })
+    };
+    let mut best: Option<f64> = None;
+    for _ in 0..opts.max_rounds {
+        if cancel.load(Ordering::Relaxed) || left(opts) <= 0.0 {
+            break;
+        }
+        let Some(lp) = master::solve(inst, &lay, &cols, false, left(opts)) else {
+            out.note = Some("the master LP did not solve".into());
+            break;
+        };
+        out.rounds += 1;
+        out.lp = Some(lp.value);
+        let mut mins = Vec::with_capacity(segs.len());
+        let (mut exact, mut added) = (true, 0);
+        for s in 0..segs.len() {
+            let p = lay.prices(inst, &segs, s, &lp.duals);
+            let priced = pricing::price(
+                inst,
+                &segs[s],
+                &p,
+                &ng,
+                horizons[s],
+                opts.keep,
+                opts.max_labels,
+            );
+            out.labels += priced.labels;
+            exact &= priced.exact;
+            mins.push(priced.min);
+            for (rc, entry, flex, close) in priced.routes {
+                if rc - lp.duals[s] >= -1e-9 {
+                    continue;
+                }
+                if let Some(c) = column::build(inst, &segs, s, entry, &flex, close) {
+                    added += usize::from(push(&mut cols, c));
+                }
+            }
+        }
+        if exact {
+            let l = lay.lagrangian(inst, &lp.duals, &mins);
+            if l.is_finite() {
+                best = Some(best.map_or(l, |b: f64| b.max(l)));
+            }
+        } else {
+            out.note = Some(format!(
+                "a pricing call hit the label limit ({})",
+                opts.max_labels
+            ));
+        }
+        if added == 0 {
+            out.converged = exact;
+            break;
+        }
+    }
+    out.columns = cols.len();
+    // A bound from a horizon holds for plans better than `upper` only.
+    out.bound = best.map(|b| {
+        let b = b - 1e-9 * b.abs().max(1.0);
+        match (capped, upper) {
+            (true, Some(u)) => b.min(u),
+            _ => b,
+        }
+    });
+    if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) {
+        out.plan = integer_plan(inst, &lay, &cols, left(opts));
+    }
+    out
+}
+
+/// The latest closing arrival considered per segment. Without a deadline at
+/// the end, a plan better than `upper` arrives there before
+/// `reference + upper·60·N_T / w_t` (every other term of f is ≥ 0); the
+/// flag says that this cap was used.
+fn horizons(inst: &Instance, segs: &[Segment], upper: Option<f64>) -> (Vec<Secs>, bool) {
+    let mut capped = false;
+    let h = segs
+        .iter()
+        .map(|s| {
+            if s.closer.is_some() || inst.end_latest < NEVER_AFTER {
+                return NEVER_AFTER;
+            }
+            match (upper, inst.weights.time > 0.0, s.reference) {
+                (Some(u), true, Some(r)) => {
+                    capped = true;
+                    let secs = u * 60.0 * inst.norm.day_minutes / inst.weights.time;
+                    r + secs.ceil().min(1e12) as Secs + 1
+                }
+                _ => NEVER_AFTER,
+            }
+        })
+        .collect();
+    (h, capped)
+}
+
+/// The integer master over the columns: its route, if the evaluator finds it feasible.
+fn integer_plan(
+    inst: &Instance,
+    lay: &Layout,
+    cols: &[Column],
+    time_limit: f64,
+) -> Option<(Vec<Stop>, Cost)> {
+    let sol = master::solve(inst, lay, cols, true, time_limit)?;
+    if sol.artificial {
+        return None;
+    }
+    let mut chosen: Vec<&Column> = cols
+        .iter()
+        .zip(&sol.x)
+        .filter(|(_, v)| **v > 0.5)
+        .map(|(c, _)| c)
+        .collect();
+    chosen.sort_by_key(|c| c.seg);
+    let route = column::join(&chosen);
+    let cost = evaluate(inst, &route);
+    (cost.feasible() && route.len() == inst.n()).then_some((route, cost))
+}

@@ -1,0 +1,211 @@
+//! One segment's route as a column of the master: its stops, and what the
+//! master's rows and objective see of it. The schedule rules are those of
+//! docs/model.md (earliest schedule); the gain of a charging stop is its
+//! *potential*: the charger's rate (before any curve, an upper bound) times
+//! the plugged time, at most `k_max − k_min`, which is never less than the
+//! true gain of a plan that keeps the reserve.
+
+use super::segments::{Segment, exit_of, latest_arrival};
+use crate::eval::Stop;
+use crate::instance::{Instance, Kind, Secs};
+
+/// A segment route.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Column {
+    /// The segment.
+    pub seg: usize,
+    /// The opener's exit it starts from.
+    pub entry: usize,
+    /// The closer's exit it ends at (`None` at the end).
+    pub exit: Option<usize>,
+    /// The flexible stops, then the closer's stop (not for the end).
+    pub stops: Vec<Stop>,
+    /// Road km.
+    pub km: f64,
+    /// Potential gain at the flexible stops, km.
+    pub gain_pre: f64,
+    /// Potential gain at the closer, km.
+    pub gain_close: f64,
+    /// Its share of f without the charge term: distance, the day's time
+    /// when it closes a day, ε per charge.
+    pub cost: f64,
+}
+
+/// The result of one flexible stop: departure, km driven to it, potential gain.
+#[inline]
+pub(crate) fn flex_step(
+    inst: &Instance,
+    t: Secs,
+    from: usize,
+    ev: usize,
+    loc: usize,
+    charge: bool,
+) -> Option<(Secs, f64, f64)> {
+    let w = &inst.windows[ev];
+    let a = t + inst.matrix.secs(from, loc);
+    let walk = if charge { inst.walk_s[loc] } else { 0 };
+    let b = (a + walk).max(w.open);
+    if b > w.close {
+        return None;
+    }
+    let g = b + w.dur + walk;
+    let gain = if charge {
+        potential(inst, loc, g - a)
+    } else {
+        0.0
+    };
+    Some((g, inst.matrix.km(from, loc), gain))
+}
+
+/// The potential gain at `loc` over `secs` plugged seconds.
+#[inline]
+pub(crate) fn potential(inst: &Instance, loc: usize, secs: Secs) -> f64 {
+    (inst.rate[loc] * secs as f64)
+        .min(inst.kmax - inst.kmin)
+        .max(0.0)
+}
+
+/// Arriving at the closer: the arrival, km, potential gain; `None` when late.
+#[inline]
+pub(crate) fn close_step(
+    inst: &Instance,
+    closer: Option<usize>,
+    t: Secs,
+    from: usize,
+    loc: usize,
+    charge: bool,
+) -> Option<(Secs, f64, f64)> {
+    let a = t + inst.matrix.secs(from, loc);
+    let km = inst.matrix.km(from, loc);
+    let Some(ev) = closer else {
+        return (a <= latest_arrival(inst, None)).then_some((a, km, 0.0));
+    };
+    let w = &inst.windows[ev];
+    let walk = if charge { inst.walk_s[loc] } else { 0 };
+    let (ok, g) = match w.kind {
+        Kind::Separator => (a + walk <= w.close.min(w.depart - w.dur - walk), w.depart),
+        _ => (a + walk <= w.open, w.open + w.dur + walk),
+    };
+    let gain = if charge {
+        potential(inst, loc, g - a)
+    } else {
+        0.0
+    };
+    ok.then_some((a, km, gain))
+}
+
+/// The share of f of a closing arrival at `a`: the day's time when the
+/// closer ends a day.
+#[inline]
+pub(crate) fn time_cost(inst: &Instance, seg: &Segment, a: Secs) -> f64 {
+    match seg.reference {
+        Some(r) => inst.weights.time * ((a - r) as f64 / 60.0) / inst.norm.day_minutes,
+        None => 0.0,
+    }
+}
+
+/// The column of a segment route: `flex` are the flexible stops, `close`
+/// the closer's stop (ignored at the end). `None` when infeasible in time or
+/// when a stop does not belong (wrong kind, location not a candidate).
+pub(crate) fn build(
+    inst: &Instance,
+    segs: &[Segment],
+    s: usize,
+    entry: usize,
+    flex: &[Stop],
+    close: Option<Stop>,
+) -> Option<Column> {
+    let seg = &segs[s];
+    let x = seg.entries.get(entry)?;
+    let (mut t, mut at) = (x.depart, x.loc);
+    let w = &inst.weights;
+    let (mut km, mut gain_pre, mut charges) = (0.0, 0.0, 0u32);
+    for st in flex {
+        let (e, l) = (st.ev as usize, st.loc as usize);
+        if inst.windows.get(e)?.kind != Kind::Flexible || !inst.events[e].cands.contains(&l) {
+            return None;
+        }
+        let charge = st.charge && inst.can_charge(l);
+        let (g, d, gain) = flex_step(inst, t, at, e, l, charge)?;
+        km += d;
+        gain_pre += gain;
+        charges += u32::from(charge);
+        (t, at) = (g, l);
+    }
+    let (stop, exit, cl) = match seg.closer {
+        None => (None, None, inst.end_loc),
+        Some(ev) => {
+            let c = close?;
+            let l = c.loc as usize;
+            if c.ev as usize != ev || !inst.events[ev].cands.contains(&l) {
+                return None;
+            }
+            let charge = c.charge && inst.can_charge(l);
+            let stop = Stop {
+                ev: ev as u32,
+                loc: l as u32,
+                charge,
+            };
+            (Some(stop), Some(exit_of(inst, ev, l, charge)?), l)
+        }
+    };
+    let charge = stop.is_some_and(|s| s.charge);
+    let (a, d, gain_close) = close_step(inst, seg.closer, t, at, cl, charge)?;
+    km += d;
+    charges += u32::from(charge);
+    let cost = w.distance * km / inst.norm.distance_km
+        + time_cost(inst, seg, a)
+        + w.epsilon * f64::from(charges);
+    let mut stops = flex.to_vec();
+    for st in &mut stops {
+        st.charge = st.charge && inst.can_charge(st.loc as usize);
+    }
+    stops.extend(stop);
+    Some(Column {
+        seg: s,
+        entry,
+        exit,
+        stops,
+        km,
+        gain_pre,
+        gain_close,
+        cost,
+    })
+}
+
+/// A complete route cut into segment columns (the warm start's columns);
+/// `None` when it does not follow the skeleton or misses a window.
+pub(crate) fn split(inst: &Instance, segs: &[Segment], route: &[Stop]) -> Option<Vec<Column>> {
+    let mut cols = Vec::with_capacity(segs.len());
+    let mut entry = 0;
+    let mut flex: Vec<Stop> = Vec::new();
+    let mut it = route.iter();
+    for s in 0..segs.len() {
+        let close = match segs[s].closer {
+            None => {
+                flex.extend(it.by_ref());
+                None
+            }
+            Some(ev) => loop {
+                let st = *it.next()?;
+                if inst.windows[st.ev as usize].kind == Kind::Flexible {
+                    flex.push(st);
+                } else if st.ev as usize == ev {
+                    break Some(st);
+                } else {
+                    return None;
+                }
+            },
+        };
+        let col = build(inst, segs, s, entry, &flex, close)?;
+        entry = col.exit.unwrap_or(0);
+        cols.push(col);
+        flex.clear();
+    }
+    Some(cols)
+}
+
+/// The route of one column per segment, in order.
+pub(crate) fn join(cols: &[&Column]) -> Vec<Stop> {
+    cols.iter().flat_map(|c| c.stops.iter().copied()).collect()
+}

@@ -1,0 +1,281 @@
+//! The master problem over segment routes (docs/mip.md, "Day routes"):
+//!
+//! - one route per segment (convexity rows), every flexible event covered
+//!   once (one candidate), the exits at each skeleton event agreeing between
+//!   the segment that closes there and the one that opens there;
+//! - the battery between segments: `Q_s` ∈ [k_min, k_max], the range on
+//!   leaving the closer of segment s (`Q_last` = K at the end), with
+//!   `Q_s ≤ Q_{s−1} − factor·km + potential gain` and the arrival at each
+//!   closer `Q_{s−1} − factor·km + gain before it ≥ k_min` (Q_{−1} = k0).
+//!
+//! Every plan is a point of it with the same f or less (the potential
+//! gain is at least the true gain), so its LP — and the Lagrangian bound
+//! computed from any duals of the right sign — is a lower bound on f.
+
+use highs::{ColProblem, HighsModelStatus, Row, Sense};
+
+use super::column::Column;
+use super::pricing::Prices;
+use super::segments::Segment;
+use crate::instance::{Instance, Kind};
+
+/// Cost of the artificial columns that keep the restricted master feasible.
+const BIG: f64 = 1e3;
+
+/// The rows of the master.
+#[derive(Debug, Clone)]
+pub(crate) struct Layout {
+    segs: usize,
+    cover: Vec<Option<usize>>,
+    link: Vec<Vec<usize>>,
+    up: Vec<usize>,
+    arr: Vec<usize>,
+    /// Sense (−1 ≤, 0 =, +1 ≥) and right-hand side per row.
+    sense: Vec<(i8, f64)>,
+}
+
+impl Layout {
+    /// The rows for these segments.
+    pub fn new(inst: &Instance, segs: &[Segment]) -> Layout {
+        let mut sense: Vec<(i8, f64)> = Vec::new();
+        let mut add = |s: i8, rhs: f64| {
+            sense.push((s, rhs));
+            sense.len() - 1
+        };
+        for _ in segs {
+            add(0, 1.0);
+        }
+        let cover = inst
+            .windows
+            .iter()
+            .map(|w| (w.kind == Kind::Flexible).then(|| add(0, 1.0)))
+            .collect();
+        let link = segs
+            .iter()
+            .filter_map(|s| s.closer)
+            .map(|ev| {
+                (0..super::segments::exits(inst, ev).len())
+                    .map(|_| add(0, 0.0))
+                    .collect()
+            })
+            .collect();
+        let up = (0..segs.len())
+            .map(|s| add(-1, if s == 0 { inst.k0 } else { 0.0 }))
+            .collect();
+        let arr = (0..segs.len())
+            .map(|s| {
+                add(
+                    1,
+                    if s == 0 {
+                        inst.kmin - inst.k0
+                    } else {
+                        inst.kmin
+                    },
+                )
+            })
+            .collect();
+        Layout {
+            segs: segs.len(),
+            cover,
+            link,
+            up,
+            arr,
+            sense,
+        }
+    }
+
+    /// A column's coefficients (row, value).
+    pub fn coefficients(&self, inst: &Instance, c: &Column) -> Vec<(usize, f64)> {
+        let mut out = vec![(c.seg, 1.0)];
+        for st in &c.stops {
+            if let Some(Some(r)) = self.cover.get(st.ev as usize) {
+                out.push((*r, 1.0));
+            }
+        }
+        if c.seg > 0 {
+            out.push((self.link[c.seg - 1][c.entry], -1.0));
+        }
+        if let Some(k) = c.exit {
+            out.push((self.link[c.seg][k], 1.0));
+        }
+        let used = inst.factor * c.km;
+        out.push((self.up[c.seg], used - c.gain_pre - c.gain_close));
+        out.push((self.arr[c.seg], c.gain_pre - used));
+        // An ng-route may visit an event twice: one entry per row.
+        out.sort_by_key(|&(r, _)| r);
+        out.dedup_by(|b, a| {
+            if a.0 == b.0 {
+                a.1 += b.1;
+                true
+            } else {
+                false
+            }
+        });
+        out
+    }
+
+    /// The range columns Q_s: cost and coefficients.
+    fn range_columns(&self, inst: &Instance) -> Vec<(f64, Vec<(usize, f64)>)> {
+        let span = inst.kmax - inst.kmin;
+        (0..self.segs)
+            .map(|s| {
+                let mut co = vec![(self.up[s], 1.0)];
+                if s + 1 < self.segs {
+                    co.push((self.up[s + 1], -1.0));
+                    co.push((self.arr[s + 1], 1.0));
+                }
+                let cost = if s + 1 == self.segs {
+                    -inst.weights.charge / span
+                } else {
+                    0.0
+                };
+                (cost, co)
+            })
+            .collect()
+    }
+
+    /// The constant of f the master leaves out: w_c·k_max / span.
+    pub fn offset(inst: &Instance) -> f64 {
+        inst.weights.charge * inst.kmax / (inst.kmax - inst.kmin)
+    }
+
+    /// The duals clamped to the sign each row allows.
+    fn clamp(&self, y: &[f64]) -> Vec<f64> {
+        y.iter()
+            .zip(&self.sense)
+            .map(|(&v, &(s, _))| match s {
+                -1 => v.min(0.0),
+                1 => v.max(0.0),
+                _ => v,
+            })
+            .collect()
+    }
+
+    /// The pricing coefficients of segment `s` under clamped duals `y`.
+    pub fn prices(&self, inst: &Instance, segs: &[Segment], s: usize, y: &[f64]) -> Prices {
+        let f = inst.factor;
+        let (yu, ya) = (y[self.up[s]], y[self.arr[s]]);
+        let per_visit = self
+            .cover
+            .iter()
+            .map(|r| r.map_or(0.0, |r| -y[r]))
+            .collect();
+        let per_entry = if s > 0 {
+            self.link[s - 1].iter().map(|&r| y[r]).collect()
+        } else {
+            vec![0.0; segs[s].entries.len()]
+        };
+        let per_exit = self
+            .link
+            .get(s)
+            .map_or(Vec::new(), |l| l.iter().map(|&r| -y[r]).collect());
+        Prices {
+            per_km: inst.weights.distance / inst.norm.distance_km - f * yu + f * ya,
+            per_gain_pre: yu - ya,
+            per_gain_close: yu,
+            per_visit,
+            per_entry,
+            per_exit,
+        }
+    }
+
+    /// The Lagrangian bound of clamped duals `y` given each segment's least
+    /// reduced cost (without its convexity dual): a lower bound on f.
+    pub fn lagrangian(&self, inst: &Instance, y: &[f64], mins: &[f64]) -> f64 {
+        let mut b = Layout::offset(inst);
+        for (r, &(_, rhs)) in self.sense.iter().enumerate().skip(self.segs) {
+            b += y[r] * rhs;
+        }
+        for (cost, co) in self.range_columns(inst) {
+            let d = cost - co.iter().map(|&(r, a)| y[r] * a).sum::<f64>();
+            b += (d * inst.kmin).min(d * inst.kmax);
+        }
+        b + mins.iter().sum::<f64>()
+    }
+}
+
+/// One solve of the restricted master.
+#[derive(Debug, Clone)]
+pub(crate) struct Solved {
+    /// Its objective (f, offset included).
+    pub value: f64,
+    /// Clamped row duals (LP only).
+    pub duals: Vec<f64>,
+    /// Column values of the route columns.
+    pub x: Vec<f64>,
+    /// Some artificial column is used.
+    pub artificial: bool,
+}
+
+/// Solves the master over `cols` (as an LP, or with integer routes),
+/// within `time_limit` seconds.
+pub(crate) fn solve(
+    inst: &Instance,
+    lay: &Layout,
+    cols: &[Column],
+    integer: bool,
+    time_limit: f64,
+) -> Option<Solved> {
+    let mut pb = ColProblem::default();
+    let rows: Vec<Row> = lay
+        .sense
+        .iter()
+        .map(|&(s, rhs)| match s {
+            -1 => pb.add_row(..=rhs),
+            1 => pb.add_row(rhs..),
+            _ => pb.add_row(rhs..=rhs),
+        })
+        .collect();
+    for c in cols {
+        let co: Vec<(Row, f64)> = lay
+            .coefficients(inst, c)
+            .into_iter()
+            .map(|(r, a)| (rows[r], a))
+            .collect();
+        if integer {
+            pb.add_integer_column(c.cost, 0.0..=1.0, co);
+        } else {
+            pb.add_column(c.cost, 0.0.., co);
+        }
+    }
+    for (cost, co) in lay.range_columns(inst) {
+        let co: Vec<(Row, f64)> = co.into_iter().map(|(r, a)| (rows[r], a)).collect();
+        pb.add_column(cost, inst.kmin..=inst.kmax, co);
+    }
+    let first_art = cols.len() + lay.segs;
+    for (r, &(s, _)) in lay.sense.iter().enumerate() {
+        let signs: &[f64] = match s {
+            -1 => &[-1.0],
+            1 => &[1.0],
+            _ if r < lay.segs || lay.cover.contains(&Some(r)) => &[1.0],
+            _ => &[1.0, -1.0],
+        };
+        for &a in signs {
+            pb.add_column(BIG, 0.0.., [(rows[r], a)]);
+        }
+    }
+    let mut m = pb.try_optimise(Sense::Minimise).ok()?;
+    m.make_quiet();
+    m.set_option("threads", 1);
+    m.set_option("time_limit", time_limit.max(1e-3));
+    if integer {
+        m.set_option("mip_rel_gap", 1e-9);
+    }
+    let solved = m.try_solve().ok()?;
+    if solved.status() != HighsModelStatus::Optimal {
+        return None;
+    }
+    let sol = solved.get_solution();
+    let all = sol.columns();
+    let artificial = all[first_art..].iter().any(|&v| v > 1e-7);
+    Some(Solved {
+        value: solved.objective_value() + Layout::offset(inst),
+        duals: if integer {
+            Vec::new()
+        } else {
+            lay.clamp(sol.dual_rows())
+        },
+        x: all[..cols.len()].to_vec(),
+        artificial,
+    })
+}

@@ -1,0 +1,284 @@
+//! Pricing: the segment route of least reduced cost, by labelling over the
+//! segment's flexible nodes with ng-route memory (docs/mip.md, "Day
+//! routes"). A label is a partial route from one of the opener's exits:
+//! where it is, when it leaves, its reduced cost so far and its ng memory.
+//! Label A dominates B at the same node when it leaves no later, costs no
+//! more and remembers a subset: every extension of B is one of A's, no
+//! dearer (earlier departures only lengthen plugged time and never miss a
+//! window; gains have a cost ≤ 0). ng-routes include every elementary
+//! route, so the minimum found is a lower bound on the minimum over true
+//! segment routes — what the Lagrangian bound needs.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::column::{close_step, flex_step, time_cost};
+use super::segments::{Segment, exits, latest_arrival};
+use crate::eval::Stop;
+use crate::instance::{Instance, Secs};
+
+/// The reduced-cost coefficients of one segment, from the master's duals.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Prices {
+    /// Per km driven.
+    pub per_km: f64,
+    /// Per km of potential gain at a flexible stop (≤ 0).
+    pub per_gain_pre: f64,
+    /// Per km of potential gain at the closer (≤ 0).
+    pub per_gain_close: f64,
+    /// Per event visited (minus its cover dual), by event index.
+    pub per_visit: Vec<f64>,
+    /// Per entry exit (the opener's link duals).
+    pub per_entry: Vec<f64>,
+    /// Per exit of the closer (its link duals).
+    pub per_exit: Vec<f64>,
+}
+
+/// What one pricing call found.
+#[derive(Debug, Clone)]
+pub(crate) struct Priced {
+    /// The least reduced cost over all ng-routes (`+∞`: none feasible).
+    pub min: f64,
+    /// The best routes found: reduced cost, entry, flexible stops, closer stop.
+    pub routes: Vec<(f64, usize, Vec<Stop>, Option<Stop>)>,
+    /// False when the label limit stopped the search (`min` is then not a bound).
+    pub exact: bool,
+    /// Labels created.
+    pub labels: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Label {
+    node: u32,
+    t: Secs,
+    cost: f64,
+    mem: u128,
+    parent: u32,
+    charge: bool,
+    entry: u16,
+    alive: bool,
+}
+
+const ROOT: u32 = u32::MAX;
+
+/// Prices segment `seg` with coefficients `p`; `ng` is each event's
+/// neighbourhood (bit set), `horizon` the latest arrival at the closer
+/// considered, `keep` how many routes to return, `max_labels` the limit.
+pub(crate) fn price(
+    inst: &Instance,
+    seg: &Segment,
+    p: &Prices,
+    ng: &[u128],
+    horizon: Secs,
+    keep: usize,
+    max_labels: usize,
+) -> Priced {
+    let latest = latest_arrival(inst, seg.closer).min(horizon);
+    let nodes = &seg.nodes;
+    let back: Vec<Secs> = nodes
+        .iter()
+        .map(|&(_, l)| {
+            seg.closer_locs
+                .iter()
+                .map(|&c| inst.matrix.secs(l, c))
+                .min()
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut arena: Vec<Label> = Vec::new();
+    let mut at: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
+    let mut heap: BinaryHeap<Reverse<(Secs, u32)>> = BinaryHeap::new();
+    let mut min = f64::INFINITY;
+    let mut routes: Vec<(f64, usize, Vec<Stop>, Option<Stop>)> = Vec::new();
+    let mut exact = true;
+    let closer_exits = seg.closer.map(|ev| exits(inst, ev));
+    let eps = inst.weights.epsilon;
+    // Completes the partial route ending at `loc` (time t, cost c).
+    let mut complete = |arena: &[Label], idx: u32, loc: usize, t: Secs, c: f64, entry: u16| {
+        for &cl in &seg.closer_locs {
+            for charge in [false, true] {
+                if charge && (seg.closer.is_none() || !inst.can_charge(cl)) {
+                    continue;
+                }
+                let Some((a, km, gain)) = close_step(inst, seg.closer, t, loc, cl, charge) else {
+                    continue;
+                };
+                if a > horizon {
+                    continue;
+                }
+                let mut rc = c + p.per_km * km + time_cost(inst, seg, a);
+                if charge {
+                    rc += eps + p.per_gain_close * gain;
+                }
+                let stop = seg.closer.map(|ev| Stop {
+                    ev: ev as u32,
+                    loc: cl as u32,
+                    charge,
+                });
+                if let (Some(xs), Some(ev)) = (&closer_exits, seg.closer) {
+                    let sep = inst.windows[ev].kind == crate::instance::Kind::Separator;
+                    match xs
+                        .iter()
+                        .position(|x| x.loc == cl && (sep || x.charge == charge))
+                    {
+                        Some(k) => rc += p.per_exit.get(k).copied().unwrap_or(0.0),
+                        None => continue,
+                    }
+                }
+                min = min.min(rc);
+                let worst = routes.iter().map(|r| r.0).fold(f64::NEG_INFINITY, f64::max);
+                if routes.len() < keep || rc < worst {
+                    let mut flex = Vec::new();
+                    let mut i = idx;
+                    while i != ROOT {
+                        let l = arena[i as usize];
+                        let (e, loc) = nodes[l.node as usize];
+                        flex.push(Stop {
+                            ev: e as u32,
+                            loc: loc as u32,
+                            charge: l.charge,
+                        });
+                        i = l.parent;
+                    }
+                    flex.reverse();
+                    if routes.len() >= keep {
+                        if let Some(w) = routes
+                            .iter()
+                            .enumerate()
+                            .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
+                            .map(|(i, _)| i)
+                        {
+                            routes.swap_remove(w);
+                        }
+                    }
+                    routes.push((rc, entry as usize, flex, stop));
+                }
+            }
+        }
+    };
+    // Extends from (loc, t, cost, mem) to every node; `parent` is the label index.
+    let extend = |arena: &mut Vec<Label>,
+                  at: &mut Vec<Vec<u32>>,
+                  heap: &mut BinaryHeap<Reverse<(Secs, u32)>>,
+                  from: (usize, Secs, f64, u128, u32, u16)|
+     -> bool {
+        let (loc, t, cost, mem, parent, entry) = from;
+        for (j, &(e, l)) in nodes.iter().enumerate() {
+            if mem >> e & 1 == 1 {
+                continue;
+            }
+            for charge in [false, true] {
+                if charge && !inst.can_charge(l) {
+                    continue;
+                }
+                let Some((g, km, gain)) = flex_step(inst, t, loc, e, l, charge) else {
+                    continue;
+                };
+                if g + back[j] > latest {
+                    continue;
+                }
+                let mut c = cost + p.per_km * km + p.per_visit[e];
+                if charge {
+                    c += eps + p.per_gain_pre * gain;
+                }
+                let m = (mem & ng[e]) | (1u128 << e);
+                if at[j].iter().any(|&o| {
+                    let o = &arena[o as usize];
+                    o.alive && o.t <= g && o.cost <= c + 1e-12 && o.mem & !m == 0
+                }) {
+                    continue;
+                }
+                for &o in &at[j] {
+                    let o = &mut arena[o as usize];
+                    if o.alive && g <= o.t && c <= o.cost && m & !o.mem == 0 {
+                        o.alive = false;
+                    }
+                }
+                at[j].retain(|&o| arena[o as usize].alive);
+                if arena.len() >= max_labels {
+                    return false;
+                }
+                let idx = arena.len() as u32;
+                arena.push(Label {
+                    node: j as u32,
+                    t: g,
+                    cost: c,
+                    mem: m,
+                    parent,
+                    charge,
+                    entry,
+                    alive: true,
+                });
+                at[j].push(idx);
+                heap.push(Reverse((g, idx)));
+            }
+        }
+        true
+    };
+    for (k, x) in seg.entries.iter().enumerate() {
+        let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
+        complete(&arena, ROOT, x.loc, x.depart, c0, k as u16);
+        if !extend(
+            &mut arena,
+            &mut at,
+            &mut heap,
+            (x.loc, x.depart, c0, 0, ROOT, k as u16),
+        ) {
+            exact = false;
+        }
+    }
+    while exact {
+        let Some(Reverse((_, idx))) = heap.pop() else {
+            break;
+        };
+        let l = arena[idx as usize];
+        if !l.alive {
+            continue;
+        }
+        let loc = nodes[l.node as usize].1;
+        complete(&arena, idx, loc, l.t, l.cost, l.entry);
+        if !extend(
+            &mut arena,
+            &mut at,
+            &mut heap,
+            (loc, l.t, l.cost, l.mem, idx, l.entry),
+        ) {
+            exact = false;
+        }
+    }
+    Priced {
+        min,
+        routes,
+        exact,
+        labels: arena.len(),
+    }
+}
+
+/// ng neighbourhoods: each flexible event with its `size − 1` nearest
+/// flexible events (shortest drive between any of their locations).
+pub(crate) fn neighbourhoods(inst: &Instance, size: usize) -> Vec<u128> {
+    let n = inst.n();
+    let dist = |a: usize, b: usize| {
+        let mut d = Secs::MAX;
+        for &la in &inst.events[a].cands {
+            for &lb in &inst.events[b].cands {
+                d = d.min(inst.matrix.secs(la, lb).min(inst.matrix.secs(lb, la)));
+            }
+        }
+        d
+    };
+    (0..n)
+        .map(|e| {
+            let mut near: Vec<(Secs, usize)> = (0..n)
+                .filter(|&f| f != e)
+                .map(|f| (dist(e, f), f))
+                .collect();
+            near.sort();
+            let mut m = 1u128 << e;
+            for &(_, f) in near.iter().take(size.saturating_sub(1)) {
+                m |= 1u128 << f;
+            }
+            m
+        })
+        .collect()
+}

@@ -1,0 +1,126 @@
+//! The exact solver (`--solver exact`): its column-generation bound is a
+//! true lower bound (against exhaustive enumeration on tiny trips and the
+//! MIP's proven optima on generated ones), its plans pass the verifier and
+//! are optimal where it says so. Stopped by rounds and node limits only.
+
+#[path = "exact/tiny.rs"]
+mod tiny_trips;
+
+use evplan::bench::generate::{GenParams, generate};
+use evplan::eval::{PlanMeta, to_plan};
+use evplan::instance::Instance;
+use evplan::model::Trip;
+use evplan::solve::exact::{CgOptions, Exact, root};
+use evplan::solve::mip::Mip;
+use evplan::solve::{Context, NoProgress, Solution, Solver, StopRule, bfd, prepare};
+use evplan::verify::verify;
+use std::sync::atomic::AtomicBool;
+
+fn stat<'a>(s: &'a Solution, key: &str) -> Option<&'a str> {
+    s.stats
+        .iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| v.as_str())
+}
+
+fn verified(trip: &Trip, inst: &Instance, s: &Solution, what: &str) {
+    let meta = PlanMeta {
+        solver: "exact".into(),
+        optimal: s.optimal,
+        bound: s.bound,
+        seed: 1,
+        iterations: 1,
+        wall_s: 0.0,
+    };
+    let plan = to_plan(inst, &s.route, &meta);
+    let report = verify(trip, &plan);
+    assert!(report.is_ok(), "{what}: {report}");
+}
+
+fn solve(solver: &dyn Solver, inst: &Instance) -> Solution {
+    let mut ctx = Context::new(StopRule::default(), 1, &NoProgress);
+    solver.solve(inst, &mut ctx)
+}
+
+#[test]
+fn the_bound_never_exceeds_the_enumerated_optimum_on_tiny_trips() {
+    let (mut feasible, mut tight) = (0, 0);
+    for seed in 0..40u64 {
+        let trip = tiny_trips::tiny(seed);
+        let inst = prepare(&trip).expect("compiles");
+        let (best, _) = tiny_trips::enumerate(&inst, |_| true);
+        let Some((f, _)) = best else { continue };
+        feasible += 1;
+        let what = format!("tiny {seed}");
+        let warm = bfd::bfd_route(&inst);
+        let upper = Some(f);
+        let cg = root(
+            &inst,
+            &warm,
+            upper,
+            &CgOptions::default(),
+            &AtomicBool::new(false),
+        );
+        let b = cg
+            .bound
+            .unwrap_or_else(|| panic!("{what}: no bound: {:?}", cg.note));
+        assert!(b <= f + 1e-9, "{what}: bound {b} above the optimum {f}");
+        tight += usize::from(f - b <= 0.02 * f.abs());
+        let s = solve(&Exact::default(), &inst);
+        assert!(s.optimal, "{what}: {:?}", s.stats);
+        assert!(
+            (s.cost.objective - f).abs() <= 1e-6 * f.abs().max(1e-3),
+            "{what}: exact {} vs enumeration {f}",
+            s.cost.objective
+        );
+        assert!(s.bound.is_some_and(|x| x <= f + 1e-9), "{what}");
+        verified(&trip, &inst, &s, &what);
+    }
+    assert!(feasible >= 20, "{feasible} feasible");
+    assert!(
+        2 * tight >= feasible,
+        "the bound was within 2 % on {tight} of {feasible} trips"
+    );
+}
+
+#[test]
+fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
+    let mut tight = 0;
+    for (k, events) in [8usize, 10, 12, 14].into_iter().enumerate() {
+        for seed in 0..3u64 {
+            let trip = generate(&GenParams::new(events, 0, 700 + 10 * k as u64 + seed));
+            let inst = prepare(&trip).expect("compiles");
+            let what = format!("N={events} seed {seed}");
+            let m = solve(&Mip, &inst);
+            assert!(m.optimal, "{what}: the MIP did not prove it");
+            let f = m.cost.objective;
+            let cg = root(
+                &inst,
+                &bfd::bfd_route(&inst),
+                Some(f),
+                &CgOptions::default(),
+                &AtomicBool::new(false),
+            );
+            let b = cg
+                .bound
+                .unwrap_or_else(|| panic!("{what}: no bound: {:?}", cg.note));
+            assert!(b <= f + 1e-9, "{what}: bound {b} above the optimum {f}");
+            tight += usize::from(f - b <= 0.02 * f.abs());
+            let s = solve(&Exact::default(), &inst);
+            assert!(s.optimal, "{what}: {:?}", s.stats);
+            assert!(
+                (s.cost.objective - f).abs() <= 1e-6 * f.abs().max(1e-3),
+                "{what}"
+            );
+            verified(&trip, &inst, &s, &what);
+            eprintln!(
+                "{what}: f {f:.6} bound {b:.6} rounds {} cols {}",
+                cg.rounds, cg.columns
+            );
+        }
+    }
+    assert!(
+        tight >= 6,
+        "the bound was within 2 % on {tight} of 12 trips"
+    );
+}
