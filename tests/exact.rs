@@ -44,7 +44,7 @@ fn solve(solver: &dyn Solver, inst: &Instance) -> Solution {
 
 #[test]
 fn the_bound_never_exceeds_the_enumerated_optimum_on_tiny_trips() {
-    let (mut feasible, mut tight) = (0, 0);
+    let (mut feasible, mut tight, mut by_cg) = (0, 0, 0);
     for seed in 0..40u64 {
         let trip = tiny_trips::tiny(seed);
         let inst = prepare(&trip).expect("compiles");
@@ -74,9 +74,11 @@ fn the_bound_never_exceeds_the_enumerated_optimum_on_tiny_trips() {
             s.cost.objective
         );
         assert!(s.bound.is_some_and(|x| x <= f + 1e-9), "{what}");
+        by_cg += usize::from(stat(&s, "mip_status").is_none());
         verified(&trip, &inst, &s, &what);
     }
     assert!(feasible >= 20, "{feasible} feasible");
+    eprintln!("{feasible} feasible, {tight} within 2 %, {by_cg} proven without the MIP");
     assert!(
         2 * tight >= feasible,
         "the bound was within 2 % on {tight} of {feasible} trips"

@@ -10,6 +10,7 @@
 
 mod cg;
 mod column;
+mod enumerate;
 mod master;
 mod pricing;
 mod segments;

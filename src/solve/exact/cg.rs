@@ -7,15 +7,21 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use super::column::{self, Column};
+use super::enumerate;
 use super::master::{self, Layout};
 use super::pricing::{self, neighbourhoods};
 use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::{Instance, NEVER_AFTER, Secs};
 
+/// Integer master solves with no-good rows at most.
+const MAX_NOGOODS: usize = 30;
+
 /// Limits of the root column generation (all deterministic but the deadline).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CgOptions {
+    /// Routes listed per segment at most when closing the gap (0: no listing).
+    pub enumerate: usize,
     /// Rounds (master LP + pricing of every segment) at most.
     pub max_rounds: usize,
     /// Labels per pricing call at most; a call stopped by it gives no bound.
@@ -31,6 +37,7 @@ pub struct CgOptions {
 impl Default for CgOptions {
     fn default() -> Self {
         CgOptions {
+            enumerate: 200_000,
             max_rounds: 400,
             max_labels: 400_000,
             ng: 8,
@@ -57,6 +64,10 @@ pub struct CgOutcome {
     pub labels: usize,
     /// The best plan the integer master over the columns gave (evaluated).
     pub plan: Option<(Vec<Stop>, Cost)>,
+    /// Routes listed within the gap.
+    pub enumerated: usize,
+    /// The bound proves the best plan (the warm start's or `plan`) optimal.
+    pub proven: bool,
     /// Why no bound could be computed, if so.
     pub note: Option<String>,
 }
@@ -100,11 +111,13 @@ pub fn root(
         })
     };
     let mut best: Option<f64> = None;
+    // The last round's duals, least reduced costs and bound, when exact.
+    let mut last: Option<(Vec<f64>, Vec<f64>, f64)> = None;
     for _ in 0..opts.max_rounds {
         if cancel.load(Ordering::Relaxed) || left(opts) <= 0.0 {
             break;
         }
-        let Some(lp) = master::solve(inst, &lay, &cols, false, left(opts)) else {
+        let Some(lp) = master::solve(inst, &lay, &cols, false, left(opts), &[]) else {
             out.note = Some("the master LP did not solve".into());
             break;
         };
@@ -139,6 +152,7 @@ pub fn root(
             let l = lay.lagrangian(inst, &lp.duals, &mins);
             if l.is_finite() {
                 best = Some(best.map_or(l, |b: f64| b.max(l)));
+                last = Some((lp.duals.clone(), mins.clone(), l));
             }
         } else {
             out.note = Some(format!(
@@ -160,9 +174,69 @@ pub fn root(
             _ => b,
         }
     });
-    if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) {
-        out.plan = integer_plan(inst, &lay, &cols, left(opts));
+    let (Some(u), Some((y, mins, l)), true) = (upper, last, out.converged) else {
+        if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) {
+            out.plan = integer_plan(inst, &lay, &cols, left(opts), &[]).map(|p| (p.0, p.1));
+        }
+        return out;
+    };
+    if super::proves(u, l) || opts.enumerate == 0 {
+        return out;
     }
+    // Every plan better than u uses routes within the gap in every segment.
+    let tol = 1e-9 * u.abs().max(1.0);
+    let mut complete = true;
+    for (s, seg) in segs.iter().enumerate() {
+        let p = lay.prices(inst, &segs, s, &y);
+        let thr = mins[s] + (u - l) + tol;
+        match enumerate::routes(inst, seg, &p, horizons[s], thr, opts.enumerate) {
+            Some(rs) => {
+                out.enumerated += rs.len();
+                for (entry, flex, close) in rs {
+                    if let Some(c) = column::build(inst, &segs, s, entry, &flex, close) {
+                        push(&mut cols, c);
+                    }
+                }
+            }
+            None => complete = false,
+        }
+    }
+    out.columns = cols.len();
+    if !complete {
+        out.note = Some(format!(
+            "more than {} routes within the gap",
+            opts.enumerate
+        ));
+        return out;
+    }
+    // The integer master over all of them, excluding combinations whose
+    // true value (the evaluator's) is above the master's.
+    let mut nogoods: Vec<Vec<usize>> = Vec::new();
+    let mut found: Option<(Vec<Stop>, Cost)> = None;
+    for _ in 0..MAX_NOGOODS {
+        if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
+            return out;
+        }
+        let Some((route, cost, z, picked)) = integer_plan(inst, &lay, &cols, left(opts), &nogoods)
+        else {
+            return out;
+        };
+        let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
+        if cost.feasible() && cost.objective < best_f {
+            found = Some((route, cost));
+        }
+        let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
+        // Plans better than u are all in the master; excluded ones were evaluated.
+        let b = z.min(best_f);
+        out.bound = Some(out.bound.map_or(b, |o| o.max(b - 1e-9 * b.abs().max(1.0))));
+        if super::proves(best_f, z) {
+            out.bound = Some(best_f.min(z.max(out.bound.unwrap_or(z))));
+            out.proven = true;
+            break;
+        }
+        nogoods.push(picked);
+    }
+    out.plan = found;
     out
 }
 
@@ -191,25 +265,24 @@ fn horizons(inst: &Instance, segs: &[Segment], upper: Option<f64>) -> (Vec<Secs>
     (h, capped)
 }
 
-/// The integer master over the columns: its route, if the evaluator finds it feasible.
+/// The integer master over the columns: its route and the evaluator's
+/// cost of it (when it uses no artificial column), the master's bound, and
+/// the columns picked.
 fn integer_plan(
     inst: &Instance,
     lay: &Layout,
     cols: &[Column],
     time_limit: f64,
-) -> Option<(Vec<Stop>, Cost)> {
-    let sol = master::solve(inst, lay, cols, true, time_limit)?;
-    if sol.artificial {
-        return None;
-    }
-    let mut chosen: Vec<&Column> = cols
-        .iter()
-        .zip(&sol.x)
-        .filter(|(_, v)| **v > 0.5)
-        .map(|(c, _)| c)
-        .collect();
+    nogoods: &[Vec<usize>],
+) -> Option<(Vec<Stop>, Cost, f64, Vec<usize>)> {
+    let sol = master::solve(inst, lay, cols, true, time_limit, nogoods)?;
+    let picked: Vec<usize> = (0..cols.len()).filter(|&j| sol.x[j] > 0.5).collect();
+    let mut chosen: Vec<&Column> = picked.iter().map(|&j| &cols[j]).collect();
     chosen.sort_by_key(|c| c.seg);
     let route = column::join(&chosen);
-    let cost = evaluate(inst, &route);
-    (cost.feasible() && route.len() == inst.n()).then_some((route, cost))
+    let mut cost = evaluate(inst, &route);
+    if sol.artificial || route.len() != inst.n() {
+        cost.breaks += 1;
+    }
+    Some((route, cost, sol.value, picked))
 }

@@ -197,7 +197,7 @@ impl Layout {
 /// One solve of the restricted master.
 #[derive(Debug, Clone)]
 pub(crate) struct Solved {
-    /// Its objective (f, offset included).
+    /// Its objective (f, offset included; integer: HiGHS's dual bound).
     pub value: f64,
     /// Clamped row duals (LP only).
     pub duals: Vec<f64>,
@@ -207,14 +207,16 @@ pub(crate) struct Solved {
     pub artificial: bool,
 }
 
-/// Solves the master over `cols` (as an LP, or with integer routes),
-/// within `time_limit` seconds.
+/// Solves the master over `cols` (as an LP, or with integer routes and
+/// the no-good rows `nogoods`: not all of these columns together), within
+/// `time_limit` seconds.
 pub(crate) fn solve(
     inst: &Instance,
     lay: &Layout,
     cols: &[Column],
     integer: bool,
     time_limit: f64,
+    nogoods: &[Vec<usize>],
 ) -> Option<Solved> {
     let mut pb = ColProblem::default();
     let rows: Vec<Row> = lay
@@ -226,12 +228,21 @@ pub(crate) fn solve(
             _ => pb.add_row(rhs..=rhs),
         })
         .collect();
-    for c in cols {
-        let co: Vec<(Row, f64)> = lay
+    let cuts: Vec<Row> = nogoods
+        .iter()
+        .map(|g| pb.add_row(..=(g.len() as f64 - 1.0)))
+        .collect();
+    for (j, c) in cols.iter().enumerate() {
+        let mut co: Vec<(Row, f64)> = lay
             .coefficients(inst, c)
             .into_iter()
             .map(|(r, a)| (rows[r], a))
             .collect();
+        for (g, &row) in nogoods.iter().zip(&cuts) {
+            if g.contains(&j) {
+                co.push((row, 1.0));
+            }
+        }
         if integer {
             pb.add_integer_column(c.cost, 0.0..=1.0, co);
         } else {
@@ -268,8 +279,16 @@ pub(crate) fn solve(
     let sol = solved.get_solution();
     let all = sol.columns();
     let artificial = all[first_art..].iter().any(|&v| v > 1e-7);
+    let value = if integer {
+        solved
+            .double_info_value(c"mip_dual_bound")
+            .unwrap_or(f64::NEG_INFINITY)
+            .min(solved.objective_value())
+    } else {
+        solved.objective_value()
+    };
     Some(Solved {
-        value: solved.objective_value() + Layout::offset(inst),
+        value: value + Layout::offset(inst),
         duals: if integer {
             Vec::new()
         } else {

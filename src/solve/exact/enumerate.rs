@@ -1,0 +1,245 @@
+//! Route enumeration by reduced cost (docs/mip.md, "Closing the gap"):
+//! with duals y, Lagrangian bound L and a plan of value U, every plan
+//! better than U uses in each segment s a route whose reduced cost is at
+//! most `min_s + (U − L)`, since f ≥ L + Σ_s (rc_s − min_s). All such
+//! elementary routes are listed by a depth-first search pruned by a
+//! completion bound: a backward pass over (node, time bucket) without
+//! elementarity, from the bucket's start (leaving earlier is never worse),
+//! with buckets shorter than every stay so that each step moves forward.
+
+use super::column::{close_step, flex_step, time_cost};
+use super::pricing::Prices;
+use super::segments::{Segment, exits, latest_arrival};
+use crate::eval::Stop;
+use crate::instance::{Instance, Kind, NEVER_AFTER, Secs};
+
+/// A route: entry, flexible stops, closer stop.
+pub(crate) type Route = (usize, Vec<Stop>, Option<Stop>);
+
+/// Buckets at most this many per segment (else no enumeration).
+const MAX_BUCKETS: i64 = 20_000;
+
+struct Ctx<'a> {
+    inst: &'a Instance,
+    seg: &'a Segment,
+    p: &'a Prices,
+    horizon: Secs,
+    closer_exits: Option<Vec<super::segments::Exit>>,
+}
+
+impl Ctx<'_> {
+    /// The cheapest way to close from `loc` leaving at `t`, with its stop.
+    fn close(&self, loc: usize, t: Secs, mut each: impl FnMut(f64, Option<Stop>)) {
+        let (inst, seg, p) = (self.inst, self.seg, self.p);
+        for &cl in &seg.closer_locs {
+            for charge in [false, true] {
+                if charge && (seg.closer.is_none() || !inst.can_charge(cl)) {
+                    continue;
+                }
+                let Some((a, km, gain)) = close_step(inst, seg.closer, t, loc, cl, charge) else {
+                    continue;
+                };
+                if a > self.horizon {
+                    continue;
+                }
+                let mut rc = p.per_km * km + time_cost(inst, seg, a);
+                if charge {
+                    rc += inst.weights.epsilon + p.per_gain_close * gain;
+                }
+                if let (Some(xs), Some(ev)) = (&self.closer_exits, seg.closer) {
+                    let sep = inst.windows[ev].kind == Kind::Separator;
+                    match xs
+                        .iter()
+                        .position(|x| x.loc == cl && (sep || x.charge == charge))
+                    {
+                        Some(k) => rc += p.per_exit.get(k).copied().unwrap_or(0.0),
+                        None => continue,
+                    }
+                }
+                each(
+                    rc,
+                    seg.closer.map(|ev| Stop {
+                        ev: ev as u32,
+                        loc: cl as u32,
+                        charge,
+                    }),
+                );
+            }
+        }
+    }
+
+    /// Visiting node `j` from `loc` at `t`: departure and reduced cost.
+    fn visit(&self, loc: usize, t: Secs, j: usize, charge: bool) -> Option<(Secs, f64)> {
+        let (e, l) = self.seg.nodes[j];
+        let (g, km, gain) = flex_step(self.inst, t, loc, e, l, charge)?;
+        let mut c = self.p.per_km * km + self.p.per_visit[e];
+        if charge {
+            c += self.inst.weights.epsilon + self.p.per_gain_pre * gain;
+        }
+        Some((g, c))
+    }
+}
+
+/// Every elementary route of `seg` with reduced cost ≤ `threshold`, or
+/// `None` when more than `limit` exist (or the time span is too long).
+pub(crate) fn routes(
+    inst: &Instance,
+    seg: &Segment,
+    p: &Prices,
+    horizon: Secs,
+    threshold: f64,
+    limit: usize,
+) -> Option<Vec<Route>> {
+    let cx = Ctx {
+        inst,
+        seg,
+        p,
+        horizon,
+        closer_exits: seg.closer.map(|ev| exits(inst, ev)),
+    };
+    let min_dur = seg
+        .nodes
+        .iter()
+        .map(|&(e, _)| inst.windows[e].dur)
+        .min()
+        .unwrap_or(60);
+    let bucket = min_dur.clamp(1, 60);
+    let t0 = seg.entries.iter().map(|x| x.depart).min()?;
+    let end = latest_arrival(inst, seg.closer).min(horizon);
+    let end = if end >= NEVER_AFTER {
+        seg.nodes
+            .iter()
+            .map(|&(e, _)| inst.windows[e].close.saturating_add(inst.windows[e].dur))
+            .max()
+            .unwrap_or(t0)
+    } else {
+        end
+    };
+    let nb = (end - t0) / bucket + 2;
+    if !(0..=MAX_BUCKETS).contains(&nb) {
+        return None;
+    }
+    let nb = nb as usize;
+    let n = seg.nodes.len();
+    // comp[j][b]: least completion cost leaving node j at t0 + b·bucket or later.
+    let mut comp = vec![vec![f64::INFINITY; nb + 1]; n];
+    for b in (0..nb).rev() {
+        let t = t0 + b as Secs * bucket;
+        for j in 0..n {
+            let loc = seg.nodes[j].1;
+            let mut best = f64::INFINITY;
+            cx.close(loc, t, |rc, _| best = best.min(rc));
+            for k in 0..n {
+                if seg.nodes[k].0 == seg.nodes[j].0 {
+                    continue;
+                }
+                for charge in [false, true] {
+                    if charge && !inst.can_charge(seg.nodes[k].1) {
+                        continue;
+                    }
+                    if let Some((g, c)) = cx.visit(loc, t, k, charge) {
+                        let gb = ((g - t0) / bucket).max(b as Secs + 1) as usize;
+                        best = best.min(c + comp[k][gb.min(nb)]);
+                    }
+                }
+            }
+            comp[j][b] = best;
+        }
+    }
+    let mut out = Vec::new();
+    let mut path: Vec<Stop> = Vec::new();
+    for (k, x) in seg.entries.iter().enumerate() {
+        let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
+        let ok = dfs(
+            &cx,
+            &comp,
+            (t0, bucket, nb),
+            k,
+            x.loc,
+            x.depart,
+            c0,
+            0,
+            threshold,
+            limit,
+            &mut path,
+            &mut out,
+        );
+        if !ok {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn dfs(
+    cx: &Ctx,
+    comp: &[Vec<f64>],
+    grid: (Secs, Secs, usize),
+    entry: usize,
+    loc: usize,
+    t: Secs,
+    cost: f64,
+    visited: u128,
+    threshold: f64,
+    limit: usize,
+    path: &mut Vec<Stop>,
+    out: &mut Vec<Route>,
+) -> bool {
+    let (t0, bucket, nb) = grid;
+    let mut full = false;
+    cx.close(loc, t, |rc, stop| {
+        if cost + rc <= threshold {
+            if out.len() >= limit {
+                full = true;
+            } else {
+                out.push((entry, path.clone(), stop));
+            }
+        }
+    });
+    if full {
+        return false;
+    }
+    for (j, &(e, l)) in cx.seg.nodes.iter().enumerate() {
+        if visited >> e & 1 == 1 {
+            continue;
+        }
+        for charge in [false, true] {
+            if charge && !cx.inst.can_charge(l) {
+                continue;
+            }
+            let Some((g, c)) = cx.visit(loc, t, j, charge) else {
+                continue;
+            };
+            // The bucket that holds g (its start is ≤ g).
+            let gb = (((g - t0) / bucket).max(0) as usize).min(nb);
+            if cost + c + comp[j][gb] > threshold {
+                continue;
+            }
+            path.push(Stop {
+                ev: e as u32,
+                loc: l as u32,
+                charge,
+            });
+            let ok = dfs(
+                cx,
+                comp,
+                grid,
+                entry,
+                l,
+                g,
+                cost + c,
+                visited | 1u128 << e,
+                threshold,
+                limit,
+                path,
+                out,
+            );
+            path.pop();
+            if !ok {
+                return false;
+            }
+        }
+    }
+    true
+}
