@@ -7,6 +7,8 @@
 //! over the generated routes, then the paper's MIP (`mip`) with the time
 //! left, warm-started from the best plan; the bound reported is the better
 //! of the two. Every plan is re-scored by the evaluator.
+// Index loops over per-node arrays in step read clearer than zips here.
+#![allow(clippy::needless_range_loop, clippy::collapsible_if)]
 
 mod cg;
 mod column;
@@ -20,7 +22,8 @@ use std::time::Instant;
 pub use cg::{CgOptions, CgOutcome, root};
 
 use super::mip::{MipOptions, MipStatus, solve_exact};
-use super::{Context, ProgressEvent, Solution, Solver, bfd};
+use super::tabu::Tabu;
+use super::{Context, ProgressEvent, Solution, Solver, StopRule, bfd};
 use crate::eval::{Stop, evaluate};
 use crate::instance::Instance;
 
@@ -39,13 +42,19 @@ pub struct Exact {
     pub cg: CgOptions,
     /// Share of the time limit the column generation may use.
     pub cg_share: f64,
+    /// Share of the time limit tabu search improves the warm start first.
+    pub tabu_share: f64,
+    /// Tabu iterations on the warm start without a time limit.
+    pub tabu_iterations: u64,
 }
 
 impl Default for Exact {
     fn default() -> Self {
         Exact {
             cg: CgOptions::default(),
-            cg_share: 0.5,
+            cg_share: 0.6,
+            tabu_share: 0.1,
+            tabu_iterations: 200,
         }
     }
 }
@@ -63,7 +72,20 @@ impl Solver for Exact {
         ctx.progress.report(ProgressEvent::Started {
             solver: self.name(),
         });
+        let stop = match ctx.time_left() {
+            Some(l) => StopRule::time(l.mul_f64(self.tabu_share.clamp(0.0, 1.0))),
+            None => StopRule::iterations(self.tabu_iterations),
+        };
+        let mut tctx =
+            Context::new(stop, ctx.seed, &super::NoProgress).with_cancel(ctx.cancel.clone());
+        let polished = Tabu::default().improve(inst, &mut tctx, warm.clone());
         let mut best = (warm.clone(), evaluate(inst, &warm));
+        if polished.cost.feasible()
+            && (!best.1.feasible() || polished.cost.objective < best.1.objective)
+        {
+            best = (polished.route, polished.cost);
+        }
+        let warm = best.0.clone();
         let new_best = |ctx: &Context, route: &[Stop], objective: f64| {
             ctx.progress.report(ProgressEvent::NewBest {
                 iteration: 0,

@@ -1,5 +1,5 @@
 //! Tiny random trips and exhaustive enumeration (shared with tests/mip.rs by copy).
-#![allow(dead_code)]
+#![allow(dead_code, clippy::manual_is_multiple_of, clippy::type_complexity)]
 
 use chrono::{NaiveDate, NaiveDateTime, TimeDelta};
 use rand::seq::SliceRandom;

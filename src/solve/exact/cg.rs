@@ -135,6 +135,7 @@ pub fn root(
                 horizons[s],
                 opts.keep,
                 opts.max_labels,
+                opts.deadline,
             );
             out.labels += priced.labels;
             exact &= priced.exact;
@@ -189,7 +190,15 @@ pub fn root(
     for (s, seg) in segs.iter().enumerate() {
         let p = lay.prices(inst, &segs, s, &y);
         let thr = mins[s] + (u - l) + tol;
-        match enumerate::routes(inst, seg, &p, horizons[s], thr, opts.enumerate) {
+        match enumerate::routes(
+            inst,
+            seg,
+            &p,
+            horizons[s],
+            thr,
+            opts.enumerate,
+            opts.deadline,
+        ) {
             Some(rs) => {
                 out.enumerated += rs.len();
                 for (entry, flex, close) in rs {

@@ -7,6 +7,9 @@
 //! elementarity, from the bucket's start (leaving earlier is never worse),
 //! with buckets shorter than every stay so that each step moves forward.
 
+use std::cell::Cell;
+use std::time::Instant;
+
 use super::column::{close_step, flex_step, time_cost};
 use super::pricing::Prices;
 use super::segments::{Segment, exits, latest_arrival};
@@ -17,7 +20,7 @@ use crate::instance::{Instance, Kind, NEVER_AFTER, Secs};
 pub(crate) type Route = (usize, Vec<Stop>, Option<Stop>);
 
 /// Buckets at most this many per segment (else no enumeration).
-const MAX_BUCKETS: i64 = 20_000;
+const MAX_BUCKETS: i64 = 6_000;
 
 struct Ctx<'a> {
     inst: &'a Instance,
@@ -25,6 +28,8 @@ struct Ctx<'a> {
     p: &'a Prices,
     horizon: Secs,
     closer_exits: Option<Vec<super::segments::Exit>>,
+    deadline: Option<Instant>,
+    calls: Cell<u64>,
 }
 
 impl Ctx<'_> {
@@ -81,7 +86,8 @@ impl Ctx<'_> {
 }
 
 /// Every elementary route of `seg` with reduced cost ≤ `threshold`, or
-/// `None` when more than `limit` exist (or the time span is too long).
+/// `None` when more than `limit` exist, the time span is too long or the
+/// deadline passes.
 pub(crate) fn routes(
     inst: &Instance,
     seg: &Segment,
@@ -89,6 +95,7 @@ pub(crate) fn routes(
     horizon: Secs,
     threshold: f64,
     limit: usize,
+    deadline: Option<Instant>,
 ) -> Option<Vec<Route>> {
     let cx = Ctx {
         inst,
@@ -96,6 +103,8 @@ pub(crate) fn routes(
         p,
         horizon,
         closer_exits: seg.closer.map(|ev| exits(inst, ev)),
+        deadline,
+        calls: Cell::new(0),
     };
     let min_dur = seg
         .nodes
@@ -109,7 +118,10 @@ pub(crate) fn routes(
     let end = if end >= NEVER_AFTER {
         seg.nodes
             .iter()
-            .map(|&(e, _)| inst.windows[e].close.saturating_add(inst.windows[e].dur))
+            .map(|&(e, l)| {
+                let w = &inst.windows[e];
+                w.close.saturating_add(w.dur + inst.walk_s[l] + bucket)
+            })
             .max()
             .unwrap_or(t0)
     } else {
@@ -187,6 +199,10 @@ fn dfs(
     out: &mut Vec<Route>,
 ) -> bool {
     let (t0, bucket, nb) = grid;
+    cx.calls.set(cx.calls.get() + 1);
+    if cx.calls.get().is_multiple_of(4096) && cx.deadline.is_some_and(|d| Instant::now() >= d) {
+        return false;
+    }
     let mut full = false;
     cx.close(loc, t, |rc, stop| {
         if cost + rc <= threshold {

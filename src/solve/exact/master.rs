@@ -20,7 +20,7 @@ use super::segments::Segment;
 use crate::instance::{Instance, Kind};
 
 /// Cost of the artificial columns that keep the restricted master feasible.
-const BIG: f64 = 1e3;
+const BIG: f64 = 100.0;
 
 /// The rows of the master.
 #[derive(Debug, Clone)]

@@ -11,6 +11,7 @@
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::time::Instant;
 
 use super::column::{close_step, flex_step, time_cost};
 use super::segments::{Segment, exits, latest_arrival};
@@ -63,7 +64,9 @@ const ROOT: u32 = u32::MAX;
 
 /// Prices segment `seg` with coefficients `p`; `ng` is each event's
 /// neighbourhood (bit set), `horizon` the latest arrival at the closer
-/// considered, `keep` how many routes to return, `max_labels` the limit.
+/// considered, `keep` how many routes to return, `max_labels` the limit;
+/// past `deadline` the search stops (inexact).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn price(
     inst: &Instance,
     seg: &Segment,
@@ -72,6 +75,7 @@ pub(crate) fn price(
     horizon: Secs,
     keep: usize,
     max_labels: usize,
+    deadline: Option<Instant>,
 ) -> Priced {
     let latest = latest_arrival(inst, seg.closer).min(horizon);
     let nodes = &seg.nodes;
@@ -195,7 +199,10 @@ pub(crate) fn price(
                     }
                 }
                 at[j].retain(|&o| arena[o as usize].alive);
-                if arena.len() >= max_labels {
+                if arena.len() >= max_labels
+                    || (arena.len().is_multiple_of(4096)
+                        && deadline.is_some_and(|d| Instant::now() >= d))
+                {
                     return false;
                 }
                 let idx = arena.len() as u32;
