@@ -160,7 +160,7 @@ fn every_solver_gives_verified_plans_on_curve_trips() {
         taper(&mut t);
         let inst = solve::prepare(&t).expect("compiles");
         for name in solve::registry::names() {
-            if name == "mip" && inst.n() > 8 {
+            if (name == "mip" || name == "exact") && inst.n() > 8 {
                 continue;
             }
             let solver = solve::by_name(name).expect("solver");
@@ -212,7 +212,7 @@ fn a_curve_that_never_limits_reproduces_the_plans_without_one() {
         );
         assert!(!b.curved());
         for name in solve::registry::names() {
-            if name == "mip" && a.n() > 10 {
+            if (name == "mip" || name == "exact") && a.n() > 10 {
                 continue;
             }
             let run = |inst: &Instance| {

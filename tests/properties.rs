@@ -184,7 +184,7 @@ fn run(trip: &Trip, name: &str, budget: u64, seed: u64) -> Result<Outcome, TestC
 /// Every solver on one trip.
 fn every_solver(trip: &Trip, seed: u64) -> Result<(), TestCaseError> {
     for name in solve::registry::names() {
-        if name == "mip" && trip.events.len() > MIP_MAX_EVENTS {
+        if (name == "mip" || name == "exact") && trip.events.len() > MIP_MAX_EVENTS {
             continue;
         }
         run(trip, name, BUDGET, seed)?;

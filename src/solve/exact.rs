@@ -30,6 +30,10 @@ use crate::instance::Instance;
 /// Relative gap at which a plan counts as proven (the MIP's).
 const PROVEN_GAP: f64 = 1e-6;
 
+/// Seconds left below which the MIP is not started (its preprocessing and
+/// root cuts would overrun the limit).
+const MIN_MIP_S: f64 = 0.5;
+
 /// True when `bound` proves `objective` optimal.
 pub fn proves(objective: f64, bound: f64) -> bool {
     objective - bound <= PROVEN_GAP * objective.abs().max(1e-9)
@@ -126,7 +130,8 @@ impl Solver for Exact {
         };
         let mut iterations = cg.rounds as u64;
         let mut optimal = proven(bound, &best);
-        if !optimal && !ctx.cancelled() {
+        let time_left = ctx.time_left().is_none_or(|l| l.as_secs_f64() > MIN_MIP_S);
+        if !optimal && !ctx.cancelled() && time_left {
             ctx.progress.report(ProgressEvent::Phase {
                 name: "exact: mip".into(),
             });

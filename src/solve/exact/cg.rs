@@ -113,6 +113,8 @@ pub fn root(
     let mut best: Option<f64> = None;
     // The last round's duals, least reduced costs and bound, when exact.
     let mut last: Option<(Vec<f64>, Vec<f64>, f64)> = None;
+    // Heuristic pricing while it finds columns, then exact pricing.
+    let mut heuristic = true;
     for _ in 0..opts.max_rounds {
         if cancel.load(Ordering::Relaxed) || left(opts) <= 0.0 {
             break;
@@ -136,6 +138,7 @@ pub fn root(
                 opts.keep,
                 opts.max_labels,
                 opts.deadline,
+                heuristic,
             );
             out.labels += priced.labels;
             exact &= priced.exact;
@@ -149,6 +152,11 @@ pub fn root(
                 }
             }
         }
+        if heuristic {
+            heuristic = added > 0;
+            continue;
+        }
+        heuristic = true;
         if exact {
             let l = lay.lagrangian(inst, &lp.duals, &mins);
             if l.is_finite() {

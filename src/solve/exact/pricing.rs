@@ -65,7 +65,9 @@ const ROOT: u32 = u32::MAX;
 /// Prices segment `seg` with coefficients `p`; `ng` is each event's
 /// neighbourhood (bit set), `horizon` the latest arrival at the closer
 /// considered, `keep` how many routes to return, `max_labels` the limit;
-/// past `deadline` the search stops (inexact).
+/// past `deadline` the search stops (inexact). `heuristic` drops the ng
+/// memory from dominance (fewer labels, columns only: the result is never
+/// exact).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn price(
     inst: &Instance,
@@ -76,6 +78,7 @@ pub(crate) fn price(
     keep: usize,
     max_labels: usize,
     deadline: Option<Instant>,
+    heuristic: bool,
 ) -> Priced {
     let latest = latest_arrival(inst, seg.closer).min(horizon);
     let nodes = &seg.nodes;
@@ -188,13 +191,13 @@ pub(crate) fn price(
                 let m = (mem & ng[e]) | (1u128 << e);
                 if at[j].iter().any(|&o| {
                     let o = &arena[o as usize];
-                    o.alive && o.t <= g && o.cost <= c + 1e-12 && o.mem & !m == 0
+                    o.alive && o.t <= g && o.cost <= c + 1e-12 && (heuristic || o.mem & !m == 0)
                 }) {
                     continue;
                 }
                 for &o in &at[j] {
                     let o = &mut arena[o as usize];
-                    if o.alive && g <= o.t && c <= o.cost && m & !o.mem == 0 {
+                    if o.alive && g <= o.t && c <= o.cost && (heuristic || m & !o.mem == 0) {
                         o.alive = false;
                     }
                 }
@@ -256,7 +259,7 @@ pub(crate) fn price(
     Priced {
         min,
         routes,
-        exact,
+        exact: exact && !heuristic,
         labels: arena.len(),
     }
 }
