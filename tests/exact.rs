@@ -3,7 +3,7 @@
 //! MIP's proven optima on generated ones), its plans pass the verifier and
 //! are optimal where it says so. Stopped by rounds and node limits only.
 
-#[path = "exact/tiny.rs"]
+#[path = "common/tiny.rs"]
 mod tiny_trips;
 
 use evplan::bench::generate::{GenParams, generate};

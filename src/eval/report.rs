@@ -247,7 +247,7 @@ pub fn to_plan(inst: &Instance, route: &[Stop], meta: &PlanMeta) -> PlanJson {
                     gain_km: v.gain_km,
                     power_kw: c.power_kw,
                     backups: c.backups.clone(),
-                    charging_cost: c.tariff.cost(v.gain_km * inst.kwh_per_km),
+                    charging_cost: inst.session_cost(s.loc as usize, v.gain_km),
                 });
             StopJson {
                 event: inst.events[s.ev as usize].id.clone(),

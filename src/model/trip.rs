@@ -109,13 +109,6 @@ pub struct Tariff {
     pub session_fee: Option<f64>,
 }
 
-impl Tariff {
-    /// The price of one session that charges `kwh`.
-    pub fn cost(&self, kwh: f64) -> f64 {
-        self.price_per_kwh.unwrap_or(0.0) * kwh + self.session_fee.unwrap_or(0.0)
-    }
-}
-
 /// The driver's preferences (DESIGN §1, §3, §5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Preferences {

@@ -123,7 +123,7 @@ pub fn days(plan: &Solved) -> Vec<Day> {
             // The gain with the state of charge it takes the car through (the curve's effect).
             let from = v.range_km.max(inst.kmin);
             let soc = |k: f64| 100.0 * k / inst.kmax;
-            let money = c.tariff.cost(v.gain_km * inst.kwh_per_km);
+            let money = inst.session_cost(s.loc as usize, v.gain_km);
             let cost = if money > 0.0 {
                 format!(", costs {money:.2}")
             } else {

@@ -1,4 +1,5 @@
-//! Tiny random trips and exhaustive enumeration (shared with tests/mip.rs by copy).
+//! Tiny random trips and exhaustive enumeration, shared by tests/mip.rs and
+//! tests/exact.rs (`#[path]` module).
 #![allow(dead_code, clippy::manual_is_multiple_of, clippy::type_complexity)]
 
 use chrono::{NaiveDate, NaiveDateTime, TimeDelta};
@@ -10,7 +11,8 @@ use evplan::eval::{Stop, evaluate};
 use evplan::instance::Instance;
 use evplan::model::*;
 
-fn day(d: i64, h: i64, m: i64) -> NaiveDateTime {
+/// 2026-12-14 00:00 + d days, h hours, m minutes.
+pub fn day(d: i64, h: i64, m: i64) -> NaiveDateTime {
     let base = NaiveDate::from_ymd_opt(2026, 12, 14)
         .and_then(|d| d.and_hms_opt(0, 0, 0))
         .expect("date");
