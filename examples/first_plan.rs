@@ -1,33 +1,141 @@
-//! Times the planner's live plans: from pressing `s` to the first plan on
-//! screen (drawn on an in-memory screen), to a plan within 0.1 % of the
-//! final one, and to the end of the solve, with the default `auto` and its
-//! 15 s budget (early stop on unless `--no-early-stop`).
+//! Times anytime planning against the full run, as a user meets it.
+//!
+//! For each trip: first the full run (`auto`, its whole 15 s budget, no
+//! early stop) gives the reference f. Then, with the early stop on:
+//! - the CLI's pipeline (`solve::plan`, as `evplan solve` runs it; its
+//!   status line shows each new best): the time to the first plan, to a
+//!   plan within 0.1 % of the full run's f, and to the end;
+//! - the planner: its `App` with the real worker, `s` pressed, each live
+//!   plan drawn on an in-memory 160×50 screen (as the replay tests drive
+//!   it): the same three times and the number of redraws.
 //!
 //! ```text
-//! cargo run --example first_plan -- TRIP... [--no-early-stop]
+//! cargo run --release --example first_plan -- TRIP...
 //! ```
 
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use evplan::solve::{self, Patience, Progress, ProgressEvent, Request, StopRule};
 use evplan::tui::action::Action;
 use evplan::tui::app::{App, Options};
 use evplan::tui::keymap::Keymap;
 use evplan::tui::view;
+use evplan::{io, travel};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let whole = args.iter().any(|a| a == "--no-early-stop");
-    for trip in args.iter().filter(|a| !a.starts_with("--")) {
-        if let Err(e) = time_one(Path::new(trip), whole) {
+    for trip in std::env::args().skip(1) {
+        if let Err(e) = time_one(Path::new(&trip)) {
             eprintln!("{trip}: {e}");
         }
     }
 }
 
-fn time_one(trip: &Path, whole: bool) -> Result<(), String> {
+/// The times of one way of planning: each shown f with when it was shown,
+/// and the end.
+struct Times {
+    shown: Vec<(Duration, f64)>,
+    done: Duration,
+}
+
+impl Times {
+    /// `first plan / within 0.1 % of reference / done` in seconds.
+    fn line(&self, reference: f64) -> String {
+        let first = self.shown.first().map_or(self.done, |&(t, _)| t);
+        let close = self
+            .shown
+            .iter()
+            .find(|&&(_, f)| f <= reference + 1e-3 * reference.abs())
+            .map_or("never".to_string(), |&(t, _)| {
+                format!("{:.3} s", t.as_secs_f64())
+            });
+        let last = self.shown.last().map_or(f64::NAN, |&(_, f)| f);
+        format!(
+            "first plan {:.0} ms, within 0.1 % {close}, done {:.2} s, {} plans shown, f {last:.6}",
+            first.as_secs_f64() * 1e3,
+            self.done.as_secs_f64(),
+            self.shown.len()
+        )
+    }
+}
+
+fn time_one(path: &Path) -> Result<(), String> {
+    let loaded = io::load(path).map_err(|e| e.to_string())?;
+    let trip = travel::resolve(&loaded.trip)
+        .map_err(|e| e.to_string())?
+        .trip;
+    let run = |early: Option<Patience>, progress: &dyn Progress| {
+        let stop = StopRule {
+            early,
+            ..StopRule::default()
+        };
+        let req = Request::new("auto", stop, 1);
+        solve::plan(&trip, &req, progress, Arc::new(AtomicBool::new(false)))
+            .map_err(|e| e.to_string())
+    };
+    let full = run(None, &solve::NoProgress)?;
+    let reference = full.report.cost.objective;
+    let cli = Recorder::new();
+    let t0 = Instant::now();
+    let early = run(Some(Patience::default()), &cli)?;
+    let cli = Times {
+        shown: cli.take(),
+        done: t0.elapsed(),
+    };
+    let tui = planner(path)?;
+    println!(
+        "{}: {} events; full run f {reference:.6} in {:.2} s ({:?})\n  CLI:     {} ({:?})\n  planner: {}",
+        path.display(),
+        full.instance.n(),
+        full.wall_s,
+        full.plan.status,
+        cli.line(reference),
+        early.plan.status,
+        tui.line(reference),
+    );
+    Ok(())
+}
+
+/// Records each new best's objective and when it came, as the CLI's status
+/// line shows it.
+struct Recorder {
+    t0: Instant,
+    shown: Mutex<Vec<(Duration, f64)>>,
+}
+
+impl Recorder {
+    fn new() -> Recorder {
+        Recorder {
+            t0: Instant::now(),
+            shown: Mutex::new(Vec::new()),
+        }
+    }
+
+    fn take(self) -> Vec<(Duration, f64)> {
+        self.shown.into_inner().unwrap_or_default()
+    }
+}
+
+impl Progress for Recorder {
+    fn report(&self, event: ProgressEvent) {
+        if let ProgressEvent::NewBest {
+            objective,
+            feasible: true,
+            ..
+        } = event
+            && let Ok(mut s) = self.shown.lock()
+        {
+            s.push((self.t0.elapsed(), objective));
+        }
+    }
+}
+
+/// The planner: `s` pressed, every new live plan drawn.
+fn planner(trip: &Path) -> Result<Times, String> {
     let opts = Options {
         mask_timings: false,
         seed: 1,
@@ -40,46 +148,35 @@ fn time_one(trip: &Path, whole: bool) -> Result<(), String> {
     if !app.open(trip) {
         return Err("cannot open".into());
     }
-    app.ui.solver.early_stop = !whole;
+    app.ui.solver.early_stop = true;
     let mut term = Terminal::new(TestBackend::new(160, 50)).map_err(|e| e.to_string())?;
     let t0 = Instant::now();
     app.update(Action::Solve);
-    let mut first: Option<Duration> = None;
     let mut shown: Vec<(Duration, f64)> = Vec::new();
+    let mut record = |app: &App, shown: &mut Vec<(Duration, f64)>| -> Result<(), String> {
+        if let Some(p) = app.planner.plan.as_ref() {
+            let f = p.report.cost.objective;
+            if shown.last().is_none_or(|&(_, g)| g != f) {
+                term.draw(|fr| view::draw(fr, app))
+                    .map_err(|e| e.to_string())?;
+                shown.push((t0.elapsed(), f));
+            }
+        }
+        Ok(())
+    };
     while app.busy() {
         if let Some(u) = app
             .worker()
-            .and_then(|w| w.recv_timeout(Duration::from_millis(50)))
+            .and_then(|w| w.recv_timeout(Duration::from_millis(20)))
         {
             app.update(Action::Worker(Box::new(u)));
         }
         app.update(Action::Tick);
-        if let Some(p) = app.planner.plan.as_ref().filter(|p| p.live) {
-            let f = p.report.cost.objective;
-            if shown.last().is_none_or(|&(_, g)| g != f) {
-                term.draw(|fr| view::draw(fr, &app))
-                    .map_err(|e| e.to_string())?;
-                let at = t0.elapsed();
-                first.get_or_insert(at);
-                shown.push((at, f));
-            }
-        }
+        record(&app, &mut shown)?;
     }
-    let done = t0.elapsed();
-    let plan = app.planner.plan.as_ref().ok_or("no plan")?;
-    let f = plan.report.cost.objective;
-    let close = shown
-        .iter()
-        .find(|&&(_, g)| g <= f * 1.001)
-        .map_or(done, |&(t, _)| t);
-    println!(
-        "{}: {} events; first plan {:.0} ms; within 0.1 % of the final f {:.3} s; done {:.2} s; {} live redraws; f = {f:.6}",
-        trip.display(),
-        plan.inst.n(),
-        first.unwrap_or(done).as_secs_f64() * 1e3,
-        close.as_secs_f64(),
-        done.as_secs_f64(),
-        shown.len(),
-    );
-    Ok(())
+    record(&app, &mut shown)?;
+    Ok(Times {
+        shown,
+        done: t0.elapsed(),
+    })
 }

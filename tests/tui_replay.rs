@@ -107,6 +107,13 @@ fn screens_at_80x24_and_200x50() {
 }
 
 #[test]
+fn a_live_plan_is_shown_while_the_solver_runs() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let o = replay("live.replay", Some("trips/two-days.toml"), tmp.path());
+    assert_ok(&o);
+}
+
+#[test]
 fn the_same_script_gives_the_same_screens() {
     let (a, b) = (
         tempfile::tempdir().expect("tempdir"),
