@@ -27,6 +27,7 @@ fn tiny(threads: usize, solvers: &[&str]) -> BenchConfig {
         seed: 7,
         threads: Some(threads),
         timings: false,
+        shard: None,
     }
 }
 

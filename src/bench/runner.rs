@@ -24,11 +24,16 @@
 //!   summed per size × solver (there should be none).
 
 mod csv;
+pub mod curves;
+pub mod journal;
+pub mod meta;
 mod presets;
+mod shard;
 mod spec;
 mod stats;
 pub mod tsptw_run;
 
+use std::collections::BTreeSet;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
@@ -36,6 +41,7 @@ use rayon::prelude::*;
 
 pub use csv::{runs_csv, summary_csv, write_runs_csv, write_summary_csv};
 pub use presets::{EXPERIMENTS, experiment};
+pub use shard::{MergeError, Outcome, Shard, config_words, merge, order, resume};
 pub use spec::{RUN_PARAMS, SolverSpec, SpecError};
 pub use stats::{Stats, quality, summarise};
 
@@ -43,7 +49,8 @@ use crate::bench::generate::{GenParams, generate};
 use crate::instance::Instance;
 use crate::io::plan::PlanJson;
 use crate::model::Trip;
-use crate::solve::{self, NoProgress, Request, StopRule, pipeline};
+use crate::solve::{self, NoProgress, Progress, Request, StopRule, pipeline};
+use curves::{Recorder, TracePoint};
 
 /// What to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,6 +71,8 @@ pub struct BenchConfig {
     pub threads: Option<usize>,
     /// Keep wall times; `false` writes them as blanks (deterministic output).
     pub timings: bool,
+    /// Run only this share of the trips (`None`: all).
+    pub shard: Option<Shard>,
 }
 
 /// The most trips per size (keeps [`trip_seed`] one-to-one).
@@ -146,13 +155,25 @@ pub fn run_one(
     stop: StopRule,
     seed: u64,
 ) -> Result<(RunRecord, PlanJson), SpecError> {
+    run_one_reporting(trip, inst, spec, stop, seed, &NoProgress)
+}
+
+/// [`run_one`] with the solver's progress reported to `progress`.
+pub fn run_one_reporting(
+    trip: &Trip,
+    inst: &Instance,
+    spec: &SolverSpec,
+    stop: StopRule,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<(RunRecord, PlanJson), SpecError> {
     let solver = spec.build()?;
     let request = Request::new(spec.name.clone(), stop, seed);
     let planned = pipeline::plan_instance(
         Arc::new(inst.clone()),
         solver.as_ref(),
         &request,
-        &NoProgress,
+        progress,
         Arc::new(AtomicBool::new(false)),
     );
     let plan = planned.plan;
@@ -239,7 +260,7 @@ fn check(config: &BenchConfig) -> Result<(), BenchError> {
 }
 
 /// Runs every solver on one generated trip.
-fn run_trip(config: &BenchConfig, size: usize, index: usize) -> Vec<RunRecord> {
+fn run_trip(config: &BenchConfig, size: usize, index: usize) -> (Vec<RunRecord>, Vec<TracePoint>) {
     let seed = trip_seed(config.seed, size, index);
     let trip = generate(&GenParams::new(size, config.days, seed));
     let specs: Vec<&SolverSpec> = config
@@ -247,12 +268,16 @@ fn run_trip(config: &BenchConfig, size: usize, index: usize) -> Vec<RunRecord> {
         .iter()
         .filter(|s| s.max_n().ok().flatten().is_none_or(|m| size <= m))
         .collect();
+    let mut traces = Vec::new();
     let mut runs: Vec<RunRecord> = match solve::prepare(&trip) {
         Ok(inst) => specs
             .iter()
             .map(|spec| {
                 let stop = spec.stop(config.stop).unwrap_or(config.stop);
-                match run_one(&trip, &inst, spec, stop, seed) {
+                let recorder = Recorder::default();
+                let run = run_one_reporting(&trip, &inst, spec, stop, seed, &recorder);
+                traces.extend(recorder.into_trace(size, index, &spec.label, config.timings));
+                match run {
                     Ok((r, _)) => r,
                     Err(e) => failed(spec, e.to_string()),
                 }
@@ -272,7 +297,7 @@ fn run_trip(config: &BenchConfig, size: usize, index: usize) -> Vec<RunRecord> {
         }
     }
     score(&mut runs);
-    runs
+    (runs, traces)
 }
 
 /// The record of a run that could not happen.
@@ -300,11 +325,22 @@ fn failed(spec: &SolverSpec, error: String) -> RunRecord {
 /// Runs the benchmark; `tick` is called once per finished trip (from any
 /// thread). The runs come back ordered by size, trip, solver.
 pub fn run(config: &BenchConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<RunRecord>, BenchError> {
+    run_traced(config, &BTreeSet::new(), &|_, _| tick()).map(|o| o.runs)
+}
+
+/// Runs the trips of the benchmark that are not in `done` (size, index),
+/// handing each finished trip's runs and traces to `on_trip` (from any
+/// thread; e.g. to a [`journal::Journal`]); returns them all, ordered by
+/// size, trip, solver.
+pub fn run_traced(
+    config: &BenchConfig,
+    done: &BTreeSet<(usize, usize)>,
+    on_trip: &(dyn Fn(&[RunRecord], &[TracePoint]) + Sync),
+) -> Result<Outcome, BenchError> {
     check(config)?;
-    let jobs: Vec<(usize, usize)> = config
-        .sizes
-        .iter()
-        .flat_map(|&n| (0..config.trips).map(move |i| (n, i)))
+    let jobs: Vec<(usize, usize)> = jobs(config)
+        .into_iter()
+        .filter(|j| !done.contains(j))
         .collect();
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(t) = config.threads {
@@ -313,19 +349,34 @@ pub fn run(config: &BenchConfig, tick: &(dyn Fn() + Sync)) -> Result<Vec<RunReco
     let pool = builder
         .build()
         .map_err(|e| BenchError::Threads(e.to_string()))?;
-    let per_trip: Vec<Vec<RunRecord>> = pool.install(|| {
+    let per_trip: Vec<(Vec<RunRecord>, Vec<TracePoint>)> = pool.install(|| {
         jobs.par_iter()
             .map(|&(n, i)| {
-                let r = run_trip(config, n, i);
-                tick();
-                r
+                let (runs, traces) = run_trip(config, n, i);
+                on_trip(&runs, &traces);
+                (runs, traces)
             })
             .collect()
     });
-    Ok(per_trip.into_iter().flatten().collect())
+    let mut out = Outcome::default();
+    for (runs, traces) in per_trip {
+        out.runs.extend(runs);
+        out.traces.extend(traces);
+    }
+    Ok(out)
+}
+
+/// The trips (size, index) a configuration runs, its shard only.
+pub fn jobs(config: &BenchConfig) -> Vec<(usize, usize)> {
+    config
+        .sizes
+        .iter()
+        .flat_map(|&n| (0..config.trips).map(move |i| (n, i)))
+        .filter(|&(_, i)| config.shard.is_none_or(|s| s.has(i)))
+        .collect()
 }
 
 /// The number of trips a configuration runs (for a progress bar).
 pub fn job_count(config: &BenchConfig) -> usize {
-    config.sizes.len() * config.trips
+    jobs(config).len()
 }

@@ -7,10 +7,12 @@ use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+mod generated;
+
 use super::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::bench::chart::{self, ChartSpec, Series};
 use crate::bench::runner::tsptw_run::{self, TsptwConfig, TsptwRecord};
-use crate::bench::runner::{self, BenchConfig, EXPERIMENTS, SolverSpec, Stats};
+use crate::bench::runner::{self, EXPERIMENTS, SolverSpec};
 use crate::bench::tsptw::peer::Peer;
 use crate::solve::{Patience, StopRule, registry};
 
@@ -90,6 +92,17 @@ pub struct BenchArgs {
     /// With --tsptw: do not run the peer even when one is found.
     #[arg(long)]
     pub no_peer: bool,
+    /// Run only part K of N of the trips (every N-th trip of each size, from the K-th),
+    /// e.g. `--shard 2/4`; join the parts' folders with --merge.
+    #[arg(long)]
+    pub shard: Option<runner::Shard>,
+    /// Go on with the unfinished run in --out (same command, same code), skipping its
+    /// finished trips; without it an earlier run in --out is replaced.
+    #[arg(long)]
+    pub resume: bool,
+    /// Join these shard folders (comma-separated) into --out instead of running.
+    #[arg(long, value_delimiter = ',')]
+    pub merge: Vec<PathBuf>,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
@@ -105,7 +118,7 @@ fn experiments_help() -> String {
 }
 
 /// A progress bar on standard error (hidden with --quiet or off a terminal).
-fn bar(len: usize, quiet: bool) -> ProgressBar {
+pub(super) fn bar(len: usize, quiet: bool) -> ProgressBar {
     let pb = ProgressBar::with_draw_target(
         Some(len as u64),
         if quiet {
@@ -175,14 +188,17 @@ pub fn bench(args: &BenchArgs) -> i32 {
         eprintln!("error: cannot create {}: {e}", args.out.display());
         return EXIT_BAD_INPUT;
     }
+    if !args.merge.is_empty() {
+        return generated::merge(args);
+    }
     match &args.tsptw {
         Some(dir) => bench_tsptw(args, dir.clone(), solvers, stop),
-        None => bench_generated(args, solvers, stop),
+        None => generated::bench_generated(args, solvers, stop),
     }
 }
 
 /// Writes a text file, printing an error on failure.
-fn write(path: PathBuf, text: &str) -> bool {
+pub(super) fn write(path: PathBuf, text: &str) -> bool {
     match std::fs::write(&path, text) {
         Ok(()) => {
             eprintln!("wrote {}", path.display());
@@ -193,101 +209,6 @@ fn write(path: PathBuf, text: &str) -> bool {
             false
         }
     }
-}
-
-/// The generated ensembles.
-fn bench_generated(args: &BenchArgs, solvers: Vec<SolverSpec>, stop: StopRule) -> i32 {
-    let config = BenchConfig {
-        sizes: args.sizes.clone(),
-        trips: args.trips,
-        days: args.days,
-        solvers,
-        stop,
-        seed: args.seed,
-        threads: args.threads,
-        timings: !args.no_timings,
-    };
-    let pb = bar(runner::job_count(&config), args.quiet);
-    pb.set_message("trips");
-    let runs = match runner::run(&config, &|| pb.inc(1)) {
-        Ok(r) => r,
-        Err(e) => {
-            pb.finish_and_clear();
-            eprintln!("error: {e}");
-            return EXIT_BAD_INPUT;
-        }
-    };
-    pb.finish_and_clear();
-    let labels: Vec<String> = config.solvers.iter().map(|s| s.label.clone()).collect();
-    let stats = runner::summarise(&runs, &config.sizes, &labels);
-    let mut ok = write(args.out.join("runs.csv"), &runner::runs_csv(&runs));
-    ok &= write(args.out.join("summary.csv"), &runner::summary_csv(&stats));
-    if !args.no_charts {
-        let title = args
-            .experiment
-            .clone()
-            .unwrap_or_else(|| "evplan bench".into());
-        match chart::write_bench_charts(&args.out, &title, &stats) {
-            Ok(files) => files
-                .iter()
-                .for_each(|f| eprintln!("wrote {}", f.display())),
-            Err(e) => {
-                eprintln!("error: {e}");
-                ok = false;
-            }
-        }
-    }
-    print!("{}", table(&stats));
-    let failures: usize = stats.iter().map(|s| s.verify_failures).sum();
-    if failures > 0 {
-        eprintln!(
-            "error: {failures} verifier violation(s) in plans marked feasible (see runs.csv)"
-        );
-    }
-    if ok && failures == 0 {
-        EXIT_OK
-    } else {
-        EXIT_FAILED
-    }
-}
-
-/// The summary as a text table.
-fn table(stats: &[Stats]) -> String {
-    let pct = |v: f64| {
-        if v.is_finite() {
-            format!("{:.1}", 100.0 * v)
-        } else {
-            "-".into()
-        }
-    };
-    let q = |v: f64| {
-        if v.is_finite() {
-            format!("{:.3}", 100.0 * v)
-        } else {
-            "-".into()
-        }
-    };
-    let mut s = format!(
-        "{:>5}  {:<28} {:>5} {:>6} {:>6} {:>8} {:>8} {:>8} {:>9} {:>6}\n",
-        "N", "solver", "runs", "feas%", "opt%", "mean q%", "med q%", "q_lb%", "mean s", "verify"
-    );
-    for t in stats {
-        let _ = writeln!(
-            s,
-            "{:>5}  {:<28} {:>5} {:>6} {:>6} {:>8} {:>8} {:>8} {:>9} {:>6}",
-            t.size,
-            t.solver,
-            t.runs,
-            pct(t.feasible_share),
-            pct(t.optimal_share),
-            q(t.mean_quality),
-            q(t.median_quality),
-            q(t.mean_quality_lb),
-            t.mean_wall_s.map_or("-".into(), |w| format!("{w:.3}")),
-            t.verify_failures
-        );
-    }
-    s
 }
 
 /// The TSPTW instances.

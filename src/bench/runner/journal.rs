@@ -1,0 +1,277 @@
+//! A run that survives an interruption: every finished trip's runs (all its
+//! solvers) and their traces are appended to `runs.journal.csv` and
+//! `traces.journal.csv` in the output folder at once, so `--resume` can
+//! skip them; shard folders are joined by reading their journals back
+//! ([`read_runs`], [`read_traces`]).
+
+use std::collections::BTreeSet;
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use super::RunRecord;
+use super::csv::{RUNS_HEADER, runs_csv};
+use super::curves::{TRACES_HEADER, TracePoint, traces_csv};
+
+/// The journal of runs in an output folder.
+pub const RUNS_JOURNAL: &str = "runs.journal.csv";
+
+/// The journal of traces in an output folder.
+pub const TRACES_JOURNAL: &str = "traces.journal.csv";
+
+/// Why a journal could not be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum JournalError {
+    /// Reading or writing failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        source: std::io::Error,
+    },
+    /// A row does not parse.
+    #[error("{path}, line {line}, field `{field}`: {why}")]
+    Row {
+        /// The file.
+        path: PathBuf,
+        /// Its line (from 1).
+        line: u64,
+        /// The column.
+        field: &'static str,
+        /// What is wrong with it.
+        why: String,
+    },
+}
+
+/// Appends whole trips to the two journals of a folder.
+#[derive(Debug)]
+pub struct Journal {
+    files: Mutex<(File, File)>,
+    dir: PathBuf,
+}
+
+impl Journal {
+    /// Opens (creating with headers, or appending to) the journals in `dir`.
+    pub fn open(dir: &Path) -> Result<Journal, JournalError> {
+        let open = |name: &str, header: &str| -> Result<File, JournalError> {
+            let path = dir.join(name);
+            let io = |source| JournalError::Io {
+                path: path.clone(),
+                source,
+            };
+            let fresh = !path.exists();
+            let mut f = OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&path)
+                .map_err(io)?;
+            if fresh {
+                writeln!(f, "{header}").map_err(io)?;
+            }
+            Ok(f)
+        };
+        let runs = open(RUNS_JOURNAL, RUNS_HEADER)?;
+        let traces = open(TRACES_JOURNAL, TRACES_HEADER)?;
+        Ok(Journal {
+            files: Mutex::new((runs, traces)),
+            dir: dir.to_path_buf(),
+        })
+    }
+
+    /// Appends one trip: its traces first, then its runs (a trip counts as
+    /// done once its runs are in), each flushed to the disk.
+    pub fn append(&self, runs: &[RunRecord], traces: &[TracePoint]) -> Result<(), JournalError> {
+        let Ok(mut files) = self.files.lock() else {
+            return Err(self.io(RUNS_JOURNAL, std::io::Error::other("journal lock poisoned")));
+        };
+        let body = |text: String| text.split_once('\n').map(|(_, b)| b.to_string());
+        if let Some(t) = body(traces_csv(traces)) {
+            files
+                .1
+                .write_all(t.as_bytes())
+                .and_then(|()| files.1.sync_data())
+                .map_err(|e| self.io(TRACES_JOURNAL, e))?;
+        }
+        if let Some(r) = body(runs_csv(runs)) {
+            files
+                .0
+                .write_all(r.as_bytes())
+                .and_then(|()| files.0.sync_data())
+                .map_err(|e| self.io(RUNS_JOURNAL, e))?;
+        }
+        Ok(())
+    }
+
+    fn io(&self, name: &str, source: std::io::Error) -> JournalError {
+        JournalError::Io {
+            path: self.dir.join(name),
+            source,
+        }
+    }
+}
+
+/// The trips (size, index) whose runs are in the journal.
+pub fn done_trips(runs: &[RunRecord]) -> BTreeSet<(usize, usize)> {
+    runs.iter().map(|r| (r.size, r.trip)).collect()
+}
+
+/// A parsed CSV file: its rows as (line, fields by header name).
+fn rows(path: &Path) -> Result<Vec<(u64, csv::StringRecord)>, JournalError> {
+    let mut reader = csv::Reader::from_path(path).map_err(|e| csv_error(path, e))?;
+    let mut out = Vec::new();
+    for rec in reader.records() {
+        let rec = rec.map_err(|e| csv_error(path, e))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        out.push((line, rec));
+    }
+    Ok(out)
+}
+
+fn csv_error(path: &Path, e: csv::Error) -> JournalError {
+    let line = e.position().map_or(0, |p| p.line());
+    match e.into_kind() {
+        csv::ErrorKind::Io(source) => JournalError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        other => JournalError::Row {
+            path: path.to_path_buf(),
+            line,
+            field: "(row)",
+            why: format!("{other:?}"),
+        },
+    }
+}
+
+/// Reads the fields of one row by column.
+struct Row<'a> {
+    path: &'a Path,
+    line: u64,
+    rec: &'a csv::StringRecord,
+    columns: &'a [&'static str],
+}
+
+impl Row<'_> {
+    fn text(&self, field: &'static str) -> Result<&str, JournalError> {
+        let i = self
+            .columns
+            .iter()
+            .position(|c| *c == field)
+            .unwrap_or(usize::MAX);
+        self.rec
+            .get(i)
+            .ok_or_else(|| self.bad(field, "missing".into()))
+    }
+
+    fn parse<T: std::str::FromStr>(&self, field: &'static str) -> Result<T, JournalError>
+    where
+        T::Err: std::fmt::Display,
+    {
+        let t = self.text(field)?;
+        t.parse::<T>()
+            .map_err(|e| self.bad(field, format!("`{t}`: {e}")))
+    }
+
+    fn optional(&self, field: &'static str) -> Result<Option<f64>, JournalError> {
+        match self.text(field)? {
+            "" => Ok(None),
+            t => t
+                .parse::<f64>()
+                .map(Some)
+                .map_err(|e| self.bad(field, format!("`{t}`: {e}"))),
+        }
+    }
+
+    fn bad(&self, field: &'static str, why: String) -> JournalError {
+        JournalError::Row {
+            path: self.path.to_path_buf(),
+            line: self.line,
+            field,
+            why,
+        }
+    }
+}
+
+/// Checks that a file's header is `expected`.
+fn check_header(path: &Path, expected: &str) -> Result<(), JournalError> {
+    let mut reader = csv::Reader::from_path(path).map_err(|e| csv_error(path, e))?;
+    let got = reader.headers().map_err(|e| csv_error(path, e))?;
+    let got: Vec<&str> = got.iter().collect();
+    let want: Vec<&str> = expected.split(',').collect();
+    if got != want {
+        return Err(JournalError::Row {
+            path: path.to_path_buf(),
+            line: 1,
+            field: "(header)",
+            why: format!("expected `{expected}`"),
+        });
+    }
+    Ok(())
+}
+
+/// Reads the runs of a journal (or a `runs.csv`); a missing file is empty.
+pub fn read_runs(path: &Path) -> Result<Vec<RunRecord>, JournalError> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    check_header(path, RUNS_HEADER)?;
+    let columns: Vec<&'static str> = RUNS_HEADER.split(',').collect();
+    let mut out = Vec::new();
+    for (line, rec) in rows(path)? {
+        let r = Row {
+            path,
+            line,
+            rec: &rec,
+            columns: &columns,
+        };
+        let error = r.text("error")?;
+        out.push(RunRecord {
+            size: r.parse("size")?,
+            trip: r.parse("trip")?,
+            trip_seed: r.parse("trip_seed")?,
+            solver: r.text("solver")?.to_string(),
+            status: r.text("status")?.to_string(),
+            objective: r.optional("objective")?.unwrap_or(f64::NAN),
+            bound: r.optional("bound")?,
+            iterations: r.parse("iterations")?,
+            wall_s: r.optional("wall_s")?,
+            verify_violations: r.parse("verify_violations")?,
+            best: r.optional("best")?,
+            best_proven: r.parse("best_proven")?,
+            quality: r.optional("quality")?,
+            offset: r.optional("offset")?.unwrap_or(0.0),
+            quality_lb: r.optional("quality_lb")?,
+            error: (!error.is_empty()).then(|| error.to_string()),
+        });
+    }
+    Ok(out)
+}
+
+/// Reads the traces of a journal; a missing file is empty.
+pub fn read_traces(path: &Path) -> Result<Vec<TracePoint>, JournalError> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    check_header(path, TRACES_HEADER)?;
+    let columns: Vec<&'static str> = TRACES_HEADER.split(',').collect();
+    let mut out = Vec::new();
+    for (line, rec) in rows(path)? {
+        let r = Row {
+            path,
+            line,
+            rec: &rec,
+            columns: &columns,
+        };
+        out.push(TracePoint {
+            size: r.parse("size")?,
+            trip: r.parse("trip")?,
+            solver: r.text("solver")?.to_string(),
+            iteration: r.parse("iteration")?,
+            elapsed_s: r.optional("elapsed_s")?,
+            objective: r.parse("objective")?,
+        });
+    }
+    Ok(out)
+}

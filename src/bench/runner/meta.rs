@@ -1,0 +1,130 @@
+//! `meta.toml` of a result folder: the code (commit), the machine, the
+//! date and the command that made it, and the run's configuration, which a
+//! `--resume` must match.
+//!
+//! The commit is read from the git checkout the binary was built from
+//! (`git -C <source folder> rev-parse HEAD`); `dirty` says whether tracked
+//! files differed from it then. `make experiments` builds before it runs,
+//! so the two describe the code that ran. Without git the commit is
+//! `unknown`.
+
+use std::path::Path;
+use std::process::Command;
+
+use serde::{Deserialize, Serialize};
+
+/// The file name.
+pub const META_FILE: &str = "meta.toml";
+
+/// What a result folder came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Meta {
+    /// The full commit sha of the code, or `unknown`.
+    pub commit: String,
+    /// True when tracked files differed from that commit.
+    pub dirty: bool,
+    /// When the run started (UTC, RFC 3339).
+    pub date: String,
+    /// The command line.
+    pub command: String,
+    /// evplan's version.
+    pub version: String,
+    /// The machine.
+    pub machine: Machine,
+    /// The run's configuration, in words (a resumed run must have the same).
+    pub config: String,
+    /// The part of the trips this folder ran (`K/N`), when not all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<String>,
+}
+
+/// The machine a run was made on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Machine {
+    /// Its host name.
+    pub host: String,
+    /// The CPU model.
+    pub cpu: String,
+    /// Logical cores.
+    pub cores: usize,
+}
+
+impl Meta {
+    /// The description of a run starting now with this configuration.
+    pub fn now(config: String) -> Meta {
+        let (commit, dirty) = commit();
+        Meta {
+            commit,
+            dirty,
+            date: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+            command: std::env::args().collect::<Vec<_>>().join(" "),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            machine: Machine::this(),
+            config,
+            shard: None,
+        }
+    }
+
+    /// Reads a folder's `meta.toml` (`None` when there is none).
+    pub fn read(dir: &Path) -> Result<Option<Meta>, String> {
+        let path = dir.join(META_FILE);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        toml::from_str(&text)
+            .map(Some)
+            .map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Writes it to a folder.
+    pub fn write(&self, dir: &Path) -> Result<(), String> {
+        let path = dir.join(META_FILE);
+        let text = toml::to_string(self).map_err(|e| format!("{}: {e}", path.display()))?;
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+}
+
+impl Machine {
+    /// This machine.
+    pub fn this() -> Machine {
+        let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+        let cpu = cpuinfo
+            .lines()
+            .find_map(|l| l.strip_prefix("model name"))
+            .and_then(|l| l.split_once(':'))
+            .map_or("unknown".to_string(), |(_, m)| m.trim().to_string());
+        let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+            .map(|h| h.trim().to_string())
+            .unwrap_or_else(|_| "unknown".into());
+        Machine {
+            host,
+            cpu,
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        }
+    }
+}
+
+/// The commit of the source checkout and whether it was dirty.
+fn commit() -> (String, bool) {
+    let dir = env!("CARGO_MANIFEST_DIR");
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .arg("-C")
+            .arg(dir)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    match git(&["rev-parse", "HEAD"]) {
+        Some(sha) if !sha.is_empty() => {
+            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
+                .is_none_or(|s| !s.is_empty());
+            (sha, dirty)
+        }
+        _ => ("unknown".into(), false),
+    }
+}

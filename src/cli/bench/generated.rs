@@ -1,0 +1,265 @@
+//! `evplan bench` on generated ensembles: the run (resumable, one shard or
+//! all), the merge of shard folders, and the files of a finished run.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::{BenchArgs, bar, write};
+use crate::bench::chart::{self, ChartSpec, Series};
+use crate::bench::runner::curves::{self, CurvePoint};
+use crate::bench::runner::journal::{Journal, RUNS_JOURNAL, TRACES_JOURNAL, done_trips};
+use crate::bench::runner::meta::Meta;
+use crate::bench::runner::{self, BenchConfig, Outcome, SolverSpec, Stats};
+use crate::cli::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
+use crate::solve::StopRule;
+
+/// Points per quality-per-iteration curve.
+const CURVE_POINTS: usize = 100;
+
+/// Runs the generated ensembles into `--out`, resuming with `--resume`.
+pub(super) fn bench_generated(args: &BenchArgs, solvers: Vec<SolverSpec>, stop: StopRule) -> i32 {
+    let config = BenchConfig {
+        sizes: args.sizes.clone(),
+        trips: args.trips,
+        days: args.days,
+        solvers,
+        stop,
+        seed: args.seed,
+        threads: args.threads,
+        timings: !args.no_timings,
+        shard: args.shard,
+    };
+    let mut meta = Meta::now(runner::config_words(&config));
+    meta.shard = config.shard.map(|s| s.to_string());
+    let earlier = match start(&args.out, &meta, args.resume) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_BAD_INPUT;
+        }
+    };
+    let journal = match Journal::open(&args.out) {
+        Ok(j) => j,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_FAILED;
+        }
+    };
+    let done = done_trips(&earlier.runs);
+    let pb = bar(runner::job_count(&config), args.quiet);
+    pb.set_message("trips");
+    pb.inc(done.len() as u64);
+    let lost = std::sync::Mutex::new(None);
+    let outcome = runner::run_traced(&config, &done, &|runs, traces| {
+        if let Err(e) = journal.append(runs, traces)
+            && let Ok(mut l) = lost.lock()
+        {
+            l.get_or_insert(e.to_string());
+        }
+        pb.inc(1);
+    });
+    pb.finish_and_clear();
+    let mut all = match outcome {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_BAD_INPUT;
+        }
+    };
+    if let Ok(Some(e)) = lost.into_inner() {
+        eprintln!("error: the journal was not fully written ({e}); the results below are whole");
+    }
+    all.runs.extend(earlier.runs);
+    all.traces.extend(earlier.traces);
+    runner::order(&mut all);
+    finish(args, &meta, &all)
+}
+
+/// Prepares the output folder: with `resume`, checks that its run is the
+/// same command on the same code and returns what it has done; without,
+/// removes an earlier run's journals. Writes `meta.toml`.
+fn start(dir: &Path, meta: &Meta, resume: bool) -> Result<Outcome, String> {
+    let earlier = Meta::read(dir)?;
+    let outcome = if resume {
+        let Some(old) = earlier else {
+            return Err(format!(
+                "--resume: {} holds no run to go on with (no meta.toml)",
+                dir.display()
+            ));
+        };
+        let path = dir.join("meta.toml");
+        for (what, was, now) in [
+            ("config", &old.config, &meta.config),
+            ("commit", &old.commit, &meta.commit),
+            (
+                "shard",
+                &old.shard.clone().unwrap_or_default(),
+                &meta.shard.clone().unwrap_or_default(),
+            ),
+        ] {
+            if was != now {
+                return Err(format!(
+                    "--resume: {}, field `{what}`: the run there was `{was}`, this one is `{now}`; \
+                     run without --resume to start afresh",
+                    path.display()
+                ));
+            }
+        }
+        if meta.dirty || old.dirty {
+            eprintln!(
+                "warning: the code has uncommitted changes; a resumed run may mix two versions"
+            );
+        }
+        runner::resume(dir).map_err(|e| e.to_string())?
+    } else {
+        for name in [RUNS_JOURNAL, TRACES_JOURNAL] {
+            let p = dir.join(name);
+            if p.exists() {
+                std::fs::remove_file(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+            }
+        }
+        Outcome::default()
+    };
+    meta.write(dir)?;
+    Ok(outcome)
+}
+
+/// `evplan bench --merge A,B,... --out D`.
+pub(super) fn merge(args: &BenchArgs) -> i32 {
+    let (mut meta, all) = match runner::merge(&args.merge) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_BAD_INPUT;
+        }
+    };
+    meta.shard = None;
+    meta.command = std::env::args().collect::<Vec<_>>().join(" ");
+    if let Err(e) = meta.write(&args.out) {
+        eprintln!("error: {e}");
+        return EXIT_FAILED;
+    }
+    finish(args, &meta, &all)
+}
+
+/// Writes the files of a whole run (runs, traces, curves, summary, charts)
+/// and prints the summary table.
+fn finish(args: &BenchArgs, meta: &Meta, all: &Outcome) -> i32 {
+    let mut sizes: Vec<usize> = all.runs.iter().map(|r| r.size).collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    let mut labels: Vec<String> = Vec::new();
+    for r in &all.runs {
+        if !labels.contains(&r.solver) {
+            labels.push(r.solver.clone());
+        }
+    }
+    let stats = runner::summarise(&all.runs, &sizes, &labels);
+    let curves = curves::curves(&all.runs, &all.traces, CURVE_POINTS);
+    let out = &args.out;
+    let mut ok = write(out.join("runs.csv"), &runner::runs_csv(&all.runs));
+    ok &= write(out.join("summary.csv"), &runner::summary_csv(&stats));
+    ok &= write(out.join("traces.csv"), &curves::traces_csv(&all.traces));
+    ok &= write(out.join("curves.csv"), &curves::curves_csv(&curves));
+    if !args.no_charts {
+        let title = args
+            .experiment
+            .clone()
+            .unwrap_or_else(|| "evplan bench".into());
+        let charts = chart::write_bench_charts(out, &title, &stats).and_then(|mut files| {
+            files.extend(chart::write_chart(
+                &out.join("curves"),
+                &ChartSpec {
+                    title: format!("{title}: mean q_lb per iteration, all sizes"),
+                    x_label: "iteration".into(),
+                    y_label: "mean q_lb %".into(),
+                    log_y: false,
+                },
+                &curve_series(&curves),
+            )?);
+            Ok(files)
+        });
+        match charts {
+            Ok(files) => files
+                .iter()
+                .for_each(|f| eprintln!("wrote {}", f.display())),
+            Err(e) => {
+                eprintln!("error: {e}");
+                ok = false;
+            }
+        }
+    }
+    if meta.dirty {
+        eprintln!(
+            "note: made from commit {} with uncommitted changes (meta.toml: dirty = true)",
+            meta.commit
+        );
+    }
+    print!("{}", table(&stats));
+    let failures: usize = stats.iter().map(|s| s.verify_failures).sum();
+    if failures > 0 {
+        eprintln!(
+            "error: {failures} verifier violation(s) in plans marked feasible (see runs.csv)"
+        );
+    }
+    if ok && failures == 0 {
+        EXIT_OK
+    } else {
+        EXIT_FAILED
+    }
+}
+
+/// One series per solver: its curve over all sizes, in %.
+fn curve_series(curves: &[CurvePoint]) -> Vec<Series> {
+    let mut out: Vec<Series> = Vec::new();
+    for p in curves.iter().filter(|p| p.size.is_none()) {
+        let point = (p.iteration as f64, 100.0 * p.mean_quality_lb);
+        match out.iter_mut().find(|s| s.label == p.solver) {
+            Some(s) => s.points.push(point),
+            None => out.push(Series {
+                label: p.solver.clone(),
+                points: vec![point],
+            }),
+        }
+    }
+    out
+}
+
+/// The summary as a text table.
+fn table(stats: &[Stats]) -> String {
+    let pct = |v: f64| {
+        if v.is_finite() {
+            format!("{:.1}", 100.0 * v)
+        } else {
+            "-".into()
+        }
+    };
+    let q = |v: f64| {
+        if v.is_finite() {
+            format!("{:.3}", 100.0 * v)
+        } else {
+            "-".into()
+        }
+    };
+    let mut s = format!(
+        "{:>5}  {:<28} {:>5} {:>6} {:>6} {:>8} {:>8} {:>8} {:>9} {:>6}\n",
+        "N", "solver", "runs", "feas%", "opt%", "mean q%", "med q%", "q_lb%", "mean s", "verify"
+    );
+    for t in stats {
+        let _ = writeln!(
+            s,
+            "{:>5}  {:<28} {:>5} {:>6} {:>6} {:>8} {:>8} {:>8} {:>9} {:>6}",
+            t.size,
+            t.solver,
+            t.runs,
+            pct(t.feasible_share),
+            pct(t.optimal_share),
+            q(t.mean_quality),
+            q(t.median_quality),
+            q(t.mean_quality_lb),
+            t.mean_wall_s.map_or("-".into(), |w| format!("{w:.3}")),
+            t.verify_failures
+        );
+    }
+    s
+}

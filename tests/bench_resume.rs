@@ -1,0 +1,131 @@
+//! `evplan bench` split and interrupted: shards merged give the same files
+//! as one whole run; a run cut short and resumed gives them too; a resume
+//! with another command, or a merge with a shard missing, is refused with
+//! the file and field; `meta.toml` names the commit.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// The same small ensemble every time (iteration budgets: deterministic).
+const RUN: &[&str] = &[
+    "bench",
+    "--sizes",
+    "6,12",
+    "--trips",
+    "4",
+    "--iterations",
+    "30",
+    "--solvers",
+    "bfd,tabu",
+    "--no-timings",
+    "--no-charts",
+    "--quiet",
+    "--threads",
+    "2",
+];
+
+fn evplan(args: &[&str], extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_evplan"))
+        .args(args)
+        .args(extra)
+        .output()
+        .expect("evplan runs")
+}
+
+fn ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "{}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+fn out(dir: &Path) -> &str {
+    dir.to_str().expect("utf-8 path")
+}
+
+#[test]
+fn shards_merged_and_a_resumed_run_equal_the_whole_run() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let whole = tmp.path().join("whole");
+    ok(&evplan(RUN, &["--out", out(&whole)]));
+    let runs = read(&whole, "runs.csv");
+    assert_eq!(runs.lines().count(), 1 + 2 * 4 * 2, "{runs}");
+    let curves = read(&whole, "curves.csv");
+    assert!(curves.lines().any(|l| l.contains(",tabu,all,")), "{curves}");
+
+    let meta = read(&whole, "meta.toml");
+    let commit = meta
+        .lines()
+        .find_map(|l| l.strip_prefix("commit = "))
+        .expect("a commit line")
+        .trim_matches('"');
+    assert!(
+        commit == "unknown"
+            || (commit.len() == 40 && commit.chars().all(|c| c.is_ascii_hexdigit())),
+        "{meta}"
+    );
+
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    ok(&evplan(RUN, &["--shard", "1/2", "--out", out(&a)]));
+    ok(&evplan(RUN, &["--shard", "2/2", "--out", out(&b)]));
+    assert!(read(&a, "meta.toml").contains("shard = \"1/2\""));
+    let merged = tmp.path().join("merged");
+    let both = format!("{},{}", out(&a), out(&b));
+    ok(&evplan(RUN, &["--merge", &both, "--out", out(&merged)]));
+    assert_eq!(read(&merged, "runs.csv"), runs);
+    assert_eq!(read(&merged, "curves.csv"), curves);
+    assert_eq!(read(&merged, "traces.csv"), read(&whole, "traces.csv"));
+
+    // Cut the journal after its first trip (two solvers), as an interrupted
+    // run leaves it; the traces of the later trips stay behind.
+    let cut = tmp.path().join("cut");
+    ok(&evplan(RUN, &["--out", out(&cut)]));
+    let journal = read(&cut, "runs.journal.csv");
+    let kept: Vec<&str> = journal.lines().take(3).collect();
+    std::fs::write(cut.join("runs.journal.csv"), kept.join("\n") + "\n").expect("cut");
+    ok(&evplan(RUN, &["--out", out(&cut), "--resume"]));
+    assert_eq!(read(&cut, "runs.csv"), runs);
+    assert_eq!(read(&cut, "traces.csv"), read(&whole, "traces.csv"));
+}
+
+#[test]
+fn a_resume_of_another_run_and_a_merge_with_a_shard_missing_are_refused() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let dir = tmp.path().join("run");
+    ok(&evplan(RUN, &["--shard", "1/2", "--out", out(&dir)]));
+    let other = evplan(
+        RUN,
+        &[
+            "--shard",
+            "1/2",
+            "--seed",
+            "9",
+            "--out",
+            out(&dir),
+            "--resume",
+        ],
+    );
+    assert_eq!(other.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(
+        err.contains("meta.toml") && err.contains("`config`"),
+        "{err}"
+    );
+
+    let merged = tmp.path().join("merged");
+    let o = evplan(RUN, &["--merge", out(&dir), "--out", out(&merged)]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("missing: 2/2"), "{err}");
+
+    let fresh = tmp.path().join("fresh");
+    let o = evplan(RUN, &["--out", out(&fresh), "--resume"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no run to go on with"));
+}
