@@ -129,3 +129,49 @@ fn a_resume_of_another_run_and_a_merge_with_a_shard_missing_are_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no run to go on with"));
 }
+
+#[test]
+fn tables_are_filled_from_the_result_folders_and_bad_markers_named() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let run = tmp.path().join("res/run");
+    ok(&evplan(RUN, &["--out", out(&run)]));
+    let doc = tmp.path().join("doc.md");
+    std::fs::write(
+        &doc,
+        "# Results\n\n<!-- table res/run mean_quality_lb mean_from=12 -->\nold numbers\n<!-- /table -->\nafter\n",
+    )
+    .expect("doc");
+    ok(&evplan(&["bench", "--fill-tables", out(&doc)], &[]));
+    let text = read(tmp.path(), "doc.md");
+    assert!(text.contains("| N | bfd | tabu |"), "{text}");
+    assert!(!text.contains("old numbers") && text.ends_with("<!-- /table -->\nafter\n"));
+    // Each cell is the summary's mean q_lb in %.
+    let summary = read(&run, "summary.csv");
+    let q_lb = |size: &str, solver: &str| -> f64 {
+        let row = summary
+            .lines()
+            .find(|l| l.starts_with(&format!("{size},{solver},")))
+            .expect("a summary row");
+        row.split(',')
+            .nth(10)
+            .expect("mean_quality_lb")
+            .parse()
+            .expect("a number")
+    };
+    let row12 = format!(
+        "| 12 | {:.2} | {:.2} |",
+        100.0 * q_lb("12", "bfd"),
+        100.0 * q_lb("12", "tabu")
+    );
+    assert!(text.contains(&row12), "{row12}\n{text}");
+    assert!(text.contains("| mean N ≥ 12 |"), "{text}");
+    // Filling again changes nothing.
+    ok(&evplan(&["bench", "--fill-tables", out(&doc)], &[]));
+    assert_eq!(read(tmp.path(), "doc.md"), text);
+
+    std::fs::write(&doc, "x\n<!-- table res/run mean_q -->\n<!-- /table -->\n").expect("doc");
+    let o = evplan(&["bench", "--fill-tables", out(&doc)], &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("line 2, field `column`"), "{err}");
+}

@@ -31,6 +31,7 @@ mod presets;
 mod shard;
 mod spec;
 mod stats;
+pub mod tables;
 pub mod tsptw_run;
 
 use std::collections::BTreeSet;

@@ -103,6 +103,10 @@ pub struct BenchArgs {
     /// Join these shard folders (comma-separated) into --out instead of running.
     #[arg(long, value_delimiter = ',')]
     pub merge: Vec<PathBuf>,
+    /// Fill the tables of this markdown file from the result folders its markers name
+    /// (`<!-- table DIR COLUMN -->` … `<!-- /table -->`) instead of running.
+    #[arg(long)]
+    pub fill_tables: Option<PathBuf>,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
@@ -177,6 +181,9 @@ fn stop_rule(args: &BenchArgs) -> Result<StopRule, String> {
 
 /// `evplan bench ...`.
 pub fn bench(args: &BenchArgs) -> i32 {
+    if let Some(doc) = &args.fill_tables {
+        return generated::fill_tables(doc);
+    }
     let (solvers, stop) = match (specs(args), stop_rule(args)) {
         (Ok(s), Ok(t)) => (s, t),
         (Err(e), _) | (_, Err(e)) => {

@@ -9,6 +9,7 @@ use crate::bench::chart::{self, ChartSpec, Series};
 use crate::bench::runner::curves::{self, CurvePoint};
 use crate::bench::runner::journal::{Journal, RUNS_JOURNAL, TRACES_JOURNAL, done_trips};
 use crate::bench::runner::meta::Meta;
+use crate::bench::runner::tables;
 use crate::bench::runner::{self, BenchConfig, Outcome, SolverSpec, Stats};
 use crate::cli::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::solve::StopRule;
@@ -262,4 +263,32 @@ fn table(stats: &[Stats]) -> String {
         );
     }
     s
+}
+
+/// `evplan bench --fill-tables FILE`: rewrites the file's tables.
+pub(super) fn fill_tables(doc: &Path) -> i32 {
+    let text = match std::fs::read_to_string(doc) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {}: {e}", doc.display());
+            return EXIT_BAD_INPUT;
+        }
+    };
+    match tables::fill(doc, &text) {
+        Ok(filled) if filled == text => {
+            eprintln!("{}: the tables are up to date", doc.display());
+            EXIT_OK
+        }
+        Ok(filled) => {
+            if write(doc.to_path_buf(), &filled) {
+                EXIT_OK
+            } else {
+                EXIT_FAILED
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            EXIT_BAD_INPUT
+        }
+    }
 }
