@@ -9,7 +9,7 @@ TOOLS := $(CURDIR)/.tools
 ENV := if [ -x "$(TOOLS)/bin/cmake" ]; then export PATH="$(TOOLS)/bin:$$PATH"; \
 	export LIBCLANG_PATH="$$($(TOOLS)/bin/python -c 'import clang,os;print(os.path.join(os.path.dirname(clang.__file__),"native"))')"; fi;
 
-.PHONY: run test prereqs valhalla check bench
+.PHONY: run test prereqs valhalla check bench experiments
 
 prereqs:
 	@scripts/prereqs.sh
@@ -32,3 +32,8 @@ check: prereqs
 
 bench: prereqs
 	@$(ENV) cargo bench --bench eval
+
+# The paper's experiments from the code as it is (hours; resumable, see the
+# script): every folder under docs/experiments/ and docs/experiments.md's tables.
+experiments: prereqs
+	@$(ENV) scripts/experiments.sh

@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# The paper's experiments, every folder under docs/experiments/ and the
+# tables of docs/experiments.md, from the code as it is (docs/experiments.md,
+# "How to run"). `make experiments` runs this.
+#
+# Resumable: run it again after an interruption and each folder whose
+# meta.toml names the same commit goes on where it stopped (--resume);
+# other folders start afresh. Parallel over trips (--threads, default: every
+# core). Split over machines: SHARD=K/N on machine K writes to OUT/K-of-N/;
+# then MERGE=N joins the N parts (copied into OUT/) and fills the tables.
+#
+# Settings (environment):
+#   TRIPS=100          trips per size (the paper: 100)
+#   OUT=docs/experiments
+#   DOC=docs/experiments.md   the file whose tables are filled (empty: none)
+#   ONLY="tenure dod"  only these experiments (default: all, see EXPERIMENTS)
+#   SIZES=...          override every experiment's sizes (for a smoke run)
+#   ITERATIONS=300     the iteration budget of the per-iteration figures
+#   WALL="1 15"        the equal-wall-time views of Fig. 5, seconds
+#   THREADS=           worker threads (default: one per core)
+#   EVPLAN=            the binary (default: cargo build --release, then target/release/evplan)
+#   SHARD=K/N, MERGE=N see above
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+TRIPS="${TRIPS:-100}"
+OUT="${OUT:-docs/experiments}"
+DOC="${DOC-docs/experiments.md}"
+ITERATIONS="${ITERATIONS:-300}"
+WALL="${WALL:-1 15}"
+EXPERIMENTS="tenure dod repair colony aco-grid final"
+ONLY="${ONLY:-$EXPERIMENTS}"
+
+if [ -z "${EVPLAN:-}" ]; then
+    cargo build --release --quiet --bin evplan
+    EVPLAN="${CARGO_TARGET_DIR:-target}/release/evplan"
+fi
+commit="$(git rev-parse HEAD 2>/dev/null || echo unknown)"
+
+# The sizes of an experiment (SIZES overrides them all).
+sizes() { echo "${SIZES:-$1}"; }
+
+# run NAME ARGS...: one bench into its folder, resumed when the folder's
+# run is from this commit.
+run() {
+    local name="$1"
+    shift
+    local dir="$OUT/$name"
+    local extra=()
+    if [ -n "${SHARD:-}" ]; then
+        dir="$OUT/${SHARD/\//-of-}/$name"
+        extra+=(--shard "$SHARD")
+    fi
+    mkdir -p "$dir"
+    if [ -f "$dir/meta.toml" ] && [ -f "$dir/runs.journal.csv" ] &&
+        grep -q "^commit = \"$commit\"" "$dir/meta.toml"; then
+        extra+=(--resume)
+    fi
+    echo "== $name -> $dir ${extra[*]:-}"
+    "$EVPLAN" bench "$@" --trips "$TRIPS" --seed 1 ${THREADS:+--threads "$THREADS"} \
+        --out "$dir" "${extra[@]}"
+}
+
+# merge NAME: joins OUT/1-of-N/NAME ... OUT/N-of-N/NAME into OUT/NAME.
+merge() {
+    local name="$1" parts=()
+    for k in $(seq 1 "$MERGE"); do parts+=("$OUT/$k-of-$MERGE/$name"); done
+    echo "== merge $name"
+    "$EVPLAN" bench --merge "$(IFS=,; echo "${parts[*]}")" --out "$OUT/$name"
+}
+
+for name in $ONLY; do
+    case "$name" in
+        tenure | dod | repair | colony | aco-grid | final) ;;
+        *) echo "unknown experiment '$name' (known: $EXPERIMENTS)" >&2; exit 2 ;;
+    esac
+done
+
+if [ -n "${MERGE:-}" ]; then
+    for name in $ONLY; do
+        if [ "$name" = final ]; then
+            merge final
+            for t in $WALL; do merge "final-${t}s"; done
+        else
+            merge "$name"
+        fi
+    done
+else
+    for name in $ONLY; do
+        case "$name" in
+            tenure) run tenure --experiment tenure --solvers mip:time=10:max_n=15 \
+                --sizes "$(sizes 10,15,20,30,45,60,90,120)" --iterations "$ITERATIONS" ;;
+            dod) run dod --experiment dod --solvers tabu:iterations=1000 \
+                --sizes "$(sizes 15,30,60,120)" --iterations "$ITERATIONS" ;;
+            repair) run repair --experiment repair --solvers tabu:iterations=1000 \
+                --sizes "$(sizes 15,30,60,120)" --iterations "$ITERATIONS" ;;
+            colony) run colony --experiment colony --solvers tabu:iterations=1000 \
+                --sizes "$(sizes 10,20,30,60,120)" ;;
+            aco-grid) run aco-grid --experiment aco-grid --solvers tabu:iterations=1000 \
+                --sizes "$(sizes 10,30,60)" --iterations "$ITERATIONS" ;;
+            final)
+                run final --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
+                    --iterations "$ITERATIONS"
+                for t in $WALL; do
+                    run "final-${t}s" --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
+                        --time-limit "$t"
+                done
+                ;;
+        esac
+    done
+fi
+
+if [ -n "$DOC" ] && [ -z "${SHARD:-}" ]; then
+    "$EVPLAN" bench --fill-tables "$DOC"
+fi
