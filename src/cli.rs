@@ -54,7 +54,7 @@ pub enum Command {
         plan: PathBuf,
     },
     /// Run solvers over generated ensembles or the TSPTW benchmarks; CSV and charts.
-    Bench(bench::BenchArgs),
+    Bench(Box<bench::BenchArgs>),
     /// Drive the planner headless from a script and write the screens as text.
     Replay {
         /// The script (docs/tui.md, "Replay scripts").
