@@ -3,8 +3,10 @@
 //! For each trip: first the full run (`auto`, its whole 15 s budget, no
 //! early stop) gives the reference f. Then, with the early stop on:
 //! - the CLI's pipeline (`solve::plan`, as `evplan solve` runs it; its
-//!   status line shows each new best): the time to the first plan, to a
-//!   plan within 0.1 % of the full run's f, and to the end;
+//!   status line shows each new best; the MIP's show its own objective,
+//!   which the evaluator's f of the final plan may differ from slightly):
+//!   the time to the first plan, to a plan within 0.1 % of the full run's
+//!   f, and to the end;
 //! - the planner: its `App` with the real worker, `s` pressed, each live
 //!   plan drawn on an in-memory 160×50 screen (as the replay tests drive
 //!   it): the same three times and the number of redraws.
@@ -40,6 +42,8 @@ fn main() {
 struct Times {
     shown: Vec<(Duration, f64)>,
     done: Duration,
+    /// f of the plan at the end, as the evaluator scores it.
+    last: f64,
 }
 
 impl Times {
@@ -53,7 +57,7 @@ impl Times {
             .map_or("never".to_string(), |&(t, _)| {
                 format!("{:.3} s", t.as_secs_f64())
             });
-        let last = self.shown.last().map_or(f64::NAN, |&(_, f)| f);
+        let last = self.last;
         format!(
             "first plan {:.0} ms, within 0.1 % {close}, done {:.2} s, {} plans shown, f {last:.6}",
             first.as_secs_f64() * 1e3,
@@ -83,8 +87,9 @@ fn time_one(path: &Path) -> Result<(), String> {
     let t0 = Instant::now();
     let early = run(Some(Patience::default()), &cli)?;
     let cli = Times {
-        shown: cli.take(),
         done: t0.elapsed(),
+        shown: cli.take(),
+        last: early.report.cost.objective,
     };
     let tui = planner(path)?;
     println!(
@@ -175,8 +180,14 @@ fn planner(trip: &Path) -> Result<Times, String> {
         record(&app, &mut shown)?;
     }
     record(&app, &mut shown)?;
+    let last = app
+        .planner
+        .plan
+        .as_ref()
+        .map_or(f64::NAN, |p| p.report.cost.objective);
     Ok(Times {
         shown,
         done: t0.elapsed(),
+        last,
     })
 }
