@@ -417,12 +417,14 @@ impl Hybrid {
 fn run_phase(run: &mut phase::Run, method: Method, stop: StopRule, phase_no: u64) -> bool {
     let inst = run.inst;
     let start: Vec<Stop> = run.best.clone();
+    let budget = Budget::of(&run.ctx.stop);
     let relay = Relay::new(
         run.ctx.progress,
         run.ctx.elapsed_s(),
         run.iterations,
         &run.cost,
-    );
+    )
+    .within_budget(budget.time.map(|t| t.as_secs_f64()), budget.iterations);
     let seed = run
         .ctx
         .seed

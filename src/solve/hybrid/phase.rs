@@ -130,11 +130,14 @@ impl<'i, 'c, 'p> Run<'i, 'c, 'p> {
 }
 
 /// Forwards a phase's progress: drops its start and finish, shifts its
-/// clock and iterations to the hybrid's, reports only real improvements.
+/// clock and iterations to the hybrid's, turns its progress estimate into
+/// the whole run's (against the hybrid's budget), reports only real
+/// improvements.
 pub struct Relay<'p> {
     inner: &'p dyn Progress,
     t0: f64,
     it0: u64,
+    budget: (Option<f64>, Option<u64>),
     best: Mutex<(bool, f64)>,
     improved_at: Mutex<Option<f64>>,
 }
@@ -147,8 +150,27 @@ impl<'p> Relay<'p> {
             inner,
             t0,
             it0,
+            budget: (None, None),
             best: Mutex::new((best.feasible(), shown(best))),
             improved_at: Mutex::new(None),
+        }
+    }
+
+    /// Reports progress against the whole run's budget (seconds,
+    /// iterations) instead of the phase's own.
+    pub fn within_budget(mut self, seconds: Option<f64>, iterations: Option<u64>) -> Relay<'p> {
+        self.budget = (seconds, iterations);
+        self
+    }
+
+    /// The run's progress in [0, 1] at these run seconds and iterations
+    /// (the phase's `own` estimate when the run has no budget).
+    fn estimate(&self, elapsed_s: f64, iteration: u64, own: f64) -> f64 {
+        let by_time = self.budget.0.filter(|t| *t > 0.0).map(|t| elapsed_s / t);
+        let by_iterations = self.budget.1.map(|i| iteration as f64 / i.max(1) as f64);
+        match (by_time, by_iterations) {
+            (None, None) => own,
+            (t, i) => t.unwrap_or(0.0).max(i.unwrap_or(0.0)).clamp(0.0, 1.0),
         }
     }
 
@@ -171,11 +193,12 @@ impl Progress for Relay<'_> {
                 estimate,
             } => {
                 let known = self.best.lock().map_or(best, |b| b.1.min(best));
+                let (iteration, elapsed_s) = (self.it0 + iteration, self.t0 + elapsed_s);
                 self.inner.report(ProgressEvent::Iteration {
-                    iteration: self.it0 + iteration,
+                    iteration,
                     best: known,
-                    elapsed_s: self.t0 + elapsed_s,
-                    estimate,
+                    elapsed_s,
+                    estimate: self.estimate(elapsed_s, iteration, estimate),
                 });
             }
             ProgressEvent::NewBest {
@@ -278,5 +301,55 @@ impl Progress for Watchdog<'_> {
     fn report(&self, event: ProgressEvent) {
         self.check(&event);
         self.inner.report(event);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::ProgressEvent;
+
+    /// Keeps the estimates it is sent.
+    #[derive(Default)]
+    struct Estimates(Mutex<Vec<f64>>);
+
+    impl Progress for Estimates {
+        fn report(&self, event: ProgressEvent) {
+            if let ProgressEvent::Iteration { estimate, .. } = event
+                && let Ok(mut e) = self.0.lock()
+            {
+                e.push(estimate);
+            }
+        }
+    }
+
+    fn tick(relay: &Relay, iteration: u64, elapsed_s: f64, estimate: f64) {
+        relay.report(ProgressEvent::Iteration {
+            iteration,
+            best: 1.0,
+            elapsed_s,
+            estimate,
+        });
+    }
+
+    #[test]
+    fn a_phase_reports_the_whole_runs_progress_not_its_own() {
+        let sink = Estimates::default();
+        let cost = Cost::default();
+        // A phase starting 6 s and 100 iterations into a 15 s run: half
+        // through itself at 1.5 s, the run is 50 % through.
+        let relay = Relay::new(&sink, 6.0, 100, &cost).within_budget(Some(15.0), None);
+        tick(&relay, 10, 1.5, 0.5);
+        // By iterations: 300 + 100 of 1000.
+        let relay = Relay::new(&sink, 0.0, 100, &cost).within_budget(None, Some(1000));
+        tick(&relay, 300, 9.0, 0.9);
+        // Without a budget the phase's own estimate stays.
+        let relay = Relay::new(&sink, 0.0, 0, &cost);
+        tick(&relay, 1, 1.0, 0.25);
+        let got = sink.0.lock().map(|e| e.clone()).unwrap_or_default();
+        assert_eq!(got.len(), 3);
+        assert!((got[0] - 0.5).abs() < 1e-12, "{got:?}");
+        assert!((got[1] - 0.4).abs() < 1e-12, "{got:?}");
+        assert!((got[2] - 0.25).abs() < 1e-12, "{got:?}");
     }
 }
