@@ -211,23 +211,36 @@ fn check_header(path: &Path, expected: &str) -> Result<(), JournalError> {
     Ok(())
 }
 
-/// Reads the runs of a journal (or a `runs.csv`); a missing file is empty.
-pub fn read_runs(path: &Path) -> Result<Vec<RunRecord>, JournalError> {
+/// Reads the rows of a CSV file with this header, each by `parse`; a
+/// missing file has none.
+fn read<T>(
+    path: &Path,
+    header: &'static str,
+    parse: impl Fn(&Row) -> Result<T, JournalError>,
+) -> Result<Vec<T>, JournalError> {
     if !path.exists() {
         return Ok(Vec::new());
     }
-    check_header(path, RUNS_HEADER)?;
-    let columns: Vec<&'static str> = RUNS_HEADER.split(',').collect();
-    let mut out = Vec::new();
-    for (line, rec) in rows(path)? {
-        let r = Row {
-            path,
-            line,
-            rec: &rec,
-            columns: &columns,
-        };
+    check_header(path, header)?;
+    let columns: Vec<&'static str> = header.split(',').collect();
+    rows(path)?
+        .iter()
+        .map(|(line, rec)| {
+            parse(&Row {
+                path,
+                line: *line,
+                rec,
+                columns: &columns,
+            })
+        })
+        .collect()
+}
+
+/// Reads the runs of a journal (or a `runs.csv`); a missing file is empty.
+pub fn read_runs(path: &Path) -> Result<Vec<RunRecord>, JournalError> {
+    read(path, RUNS_HEADER, |r| {
         let error = r.text("error")?;
-        out.push(RunRecord {
+        Ok(RunRecord {
             size: r.parse("size")?,
             trip: r.parse("trip")?,
             trip_seed: r.parse("trip_seed")?,
@@ -244,34 +257,20 @@ pub fn read_runs(path: &Path) -> Result<Vec<RunRecord>, JournalError> {
             offset: r.optional("offset")?.unwrap_or(0.0),
             quality_lb: r.optional("quality_lb")?,
             error: (!error.is_empty()).then(|| error.to_string()),
-        });
-    }
-    Ok(out)
+        })
+    })
 }
 
-/// Reads the traces of a journal; a missing file is empty.
+/// Reads the traces of a journal (or a `traces.csv`); a missing file is empty.
 pub fn read_traces(path: &Path) -> Result<Vec<TracePoint>, JournalError> {
-    if !path.exists() {
-        return Ok(Vec::new());
-    }
-    check_header(path, TRACES_HEADER)?;
-    let columns: Vec<&'static str> = TRACES_HEADER.split(',').collect();
-    let mut out = Vec::new();
-    for (line, rec) in rows(path)? {
-        let r = Row {
-            path,
-            line,
-            rec: &rec,
-            columns: &columns,
-        };
-        out.push(TracePoint {
+    read(path, TRACES_HEADER, |r| {
+        Ok(TracePoint {
             size: r.parse("size")?,
             trip: r.parse("trip")?,
             solver: r.text("solver")?.to_string(),
             iteration: r.parse("iteration")?,
             elapsed_s: r.optional("elapsed_s")?,
             objective: r.parse("objective")?,
-        });
-    }
-    Ok(out)
+        })
+    })
 }
