@@ -172,15 +172,21 @@ fn main() {
                 };
                 eprintln!(
                     "N={n} seed={seed} {name} optimal={} wall={w:.2} cpu={c:.2} f={:.6} bound={} gap={} \
-                     cg_bound={} cg_rounds={} cg_columns={} cg_note={} mip={}",
+                     cg_bound={} cg_lp={} cg_rounds={} cg_converged={} cg_columns={} listed={} \
+                     cg_secs=[{}] cg_note={} kept={} mip={}",
                     s.optimal,
                     s.cost.objective,
                     s.bound.map_or("-".into(), |b| format!("{b:.6}")),
                     gap.map_or("-".into(), |g| format!("{:.3}%", 100.0 * g)),
                     st("cg_bound"),
+                    st("cg_lp"),
                     st("cg_rounds"),
+                    st("cg_converged"),
                     st("cg_columns"),
+                    st("cg_enumerated"),
+                    st("cg_secs"),
                     st("cg_note"),
+                    st("mip_nodes_kept"),
                     st("mip_status"),
                 );
             }

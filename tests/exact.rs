@@ -7,7 +7,7 @@
 mod tiny_trips;
 
 use evplan::bench::generate::{GenParams, generate};
-use evplan::eval::{PlanMeta, to_plan};
+use evplan::eval::{PlanMeta, Stop, evaluate, to_plan};
 use evplan::instance::Instance;
 use evplan::model::Trip;
 use evplan::solve::exact::{CgOptions, Exact, root};
@@ -125,4 +125,94 @@ fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
         tight >= 6,
         "the bound was within 2 % on {tight} of 12 trips"
     );
+}
+
+/// True when every flexible stop of `route` is among the nodes `allowed`
+/// keeps for its segment and no drive between two of them is `banned`
+/// (segments counted by the skeleton's stops).
+fn route_allowed(
+    inst: &Instance,
+    allowed: &[Vec<(usize, usize)>],
+    banned: &[Vec<((usize, usize), (usize, usize))>],
+    route: &[Stop],
+) -> bool {
+    let (mut s, mut prev) = (0, None);
+    route.iter().all(|st| {
+        let (e, l) = (st.ev as usize, st.loc as usize);
+        if inst.skeleton.contains(&e) {
+            (s, prev) = (s + 1, None);
+            return true;
+        }
+        let drive_ok = prev.is_none_or(|p| !banned[s].contains(&(p, (e, l))));
+        prev = Some((e, l));
+        drive_ok && allowed.get(s).is_some_and(|v| v.contains(&(e, l)))
+    })
+}
+
+#[test]
+fn reduced_cost_elimination_keeps_every_plan_better_than_the_upper_bound() {
+    let (mut checked, mut dropped, mut all, mut banned) = (0, 0, 0, 0);
+    for seed in 0..40u64 {
+        let trip = tiny_trips::tiny(seed);
+        let inst = prepare(&trip).expect("compiles");
+        let (best, sample) = tiny_trips::enumerate(&inst, |_| true);
+        let Some((f, opt)) = best else { continue };
+        // As if the warm start were 0.5 % above the optimum.
+        let upper = f + 0.005 * f.abs().max(1e-3);
+        let opts = CgOptions {
+            enumerate: 0,
+            ..CgOptions::default()
+        };
+        let cg = root(&inst, &opt, Some(upper), &opts, &AtomicBool::new(false));
+        let allowed = cg.allowed.clone().expect("an exact round");
+        banned += cg.banned.iter().map(Vec::len).sum::<usize>();
+        for route in std::iter::once(&opt).chain(&sample) {
+            if evaluate(&inst, route).objective < upper {
+                checked += 1;
+                assert!(
+                    route_allowed(&inst, &allowed, &cg.banned, route),
+                    "tiny {seed}: a plan below the upper bound uses an eliminated node"
+                );
+            }
+        }
+        let flex = (0..inst.n()).filter(|e| !inst.skeleton.contains(e));
+        all += flex.map(|e| inst.events[e].cands.len()).sum::<usize>() * allowed.len();
+        dropped += allowed.iter().map(Vec::len).sum::<usize>();
+    }
+    eprintln!("{checked} plans checked, {dropped} of {all} nodes kept, {banned} drives left out");
+    assert!(checked >= 20, "{checked} plans checked");
+    assert!(dropped < all, "nothing was eliminated");
+}
+
+#[test]
+fn elimination_keeps_the_mips_optimum_on_generated_trips() {
+    for (k, events) in [10usize, 14, 18].into_iter().enumerate() {
+        for seed in 0..2u64 {
+            let trip = generate(&GenParams::new(events, 0, 800 + 10 * k as u64 + seed));
+            let inst = prepare(&trip).expect("compiles");
+            let what = format!("N={events} seed {seed}");
+            let m = solve(&Mip, &inst);
+            assert!(m.optimal, "{what}: the MIP did not prove it");
+            let f = m.cost.objective;
+            let upper = f + 0.002 * f.abs();
+            let cg = root(
+                &inst,
+                &bfd::bfd_route(&inst),
+                Some(upper),
+                &CgOptions {
+                    enumerate: 0,
+                    ..CgOptions::default()
+                },
+                &AtomicBool::new(false),
+            );
+            let allowed = cg.allowed.clone().expect("an exact round");
+            assert!(
+                route_allowed(&inst, &allowed, &cg.banned, &m.route),
+                "{what}: the optimum uses an eliminated node"
+            );
+            let kept: usize = allowed.iter().map(Vec::len).sum();
+            let banned: usize = cg.banned.iter().map(Vec::len).sum();
+            eprintln!("{what}: {kept} nodes kept, {banned} drives left out");
+        }
+    }
 }

@@ -17,11 +17,12 @@ mod master;
 mod pricing;
 mod segments;
 
+use std::collections::HashSet;
 use std::time::Instant;
 
 pub use cg::{CgOptions, CgOutcome, root};
 
-use super::mip::{MipOptions, MipStatus, solve_exact};
+use super::mip::{MipOptions, MipStatus, solve_exact, solve_exact_within};
 use super::tabu::Tabu;
 use super::{Context, ProgressEvent, Solution, Solver, StopRule, bfd};
 use crate::eval::{Stop, evaluate};
@@ -135,7 +136,17 @@ impl Solver for Exact {
             ctx.progress.report(ProgressEvent::Phase {
                 name: "exact: mip".into(),
             });
-            let out = solve_exact(inst, Some(&best.0), &MipOptions::from_context(ctx), ctx);
+            let mopts = MipOptions::from_context(ctx);
+            let out = match &cg.allowed {
+                Some(nodes) => {
+                    let (nodes, banned) = with_route(inst, nodes.clone(), &cg.banned, &best.0);
+                    let arcs: usize = banned.iter().map(HashSet::len).sum();
+                    let kept = format!("{}; {arcs} drives left out", kept_share(inst, &nodes));
+                    stats.push(("mip_nodes_kept".into(), kept));
+                    solve_exact_within(inst, Some(&best.0), nodes, banned, &mopts, ctx)
+                }
+                None => solve_exact(inst, Some(&best.0), &mopts, ctx),
+            };
             if let (Some(r), Some(c)) = (&out.route, out.cost) {
                 if c.feasible() && (!best.1.feasible() || c.objective < best.1.objective) {
                     best = (r.clone(), c);
@@ -187,6 +198,52 @@ impl Solver for Exact {
     }
 }
 
+/// The restriction of the MIP: per segment, the flexible nodes allowed and
+/// the drives between them left out, with the nodes and drives `route`
+/// uses put back, so that it stays a plan of the restricted MIP.
+fn with_route(
+    inst: &Instance,
+    mut nodes: Vec<Vec<(usize, usize)>>,
+    banned: &[Vec<((usize, usize), (usize, usize))>],
+    route: &[Stop],
+) -> (Vec<Vec<(usize, usize)>>, Vec<Banned>) {
+    let mut out: Vec<Banned> = banned.iter().map(|v| v.iter().copied().collect()).collect();
+    let (mut s, mut prev) = (0, None);
+    for st in route {
+        let (e, l) = (st.ev as usize, st.loc as usize);
+        if inst.skeleton.contains(&e) {
+            (s, prev) = (s + 1, None);
+            continue;
+        }
+        if let Some(v) = nodes.get_mut(s) {
+            if !v.contains(&(e, l)) {
+                v.push((e, l));
+            }
+        }
+        if let (Some(p), Some(b)) = (prev, out.get_mut(s)) {
+            b.remove(&(p, (e, l)));
+        }
+        prev = Some((e, l));
+    }
+    (nodes, out)
+}
+
+/// Drives between two flexible nodes of one segment.
+type Banned = HashSet<((usize, usize), (usize, usize))>;
+
+/// "kept / all" flexible (event, location, segment) nodes.
+fn kept_share(inst: &Instance, nodes: &[Vec<(usize, usize)>]) -> String {
+    let flex = inst
+        .windows
+        .iter()
+        .enumerate()
+        .filter(|(e, _)| !inst.skeleton.contains(e))
+        .map(|(e, _)| inst.events[e].cands.len())
+        .sum::<usize>();
+    let kept: usize = nodes.iter().map(Vec::len).sum();
+    format!("{kept} of {}", flex * nodes.len())
+}
+
 /// The column generation's statistics.
 fn cg_stats(cg: &CgOutcome) -> Vec<(String, String)> {
     let mut s = vec![
@@ -194,6 +251,14 @@ fn cg_stats(cg: &CgOutcome) -> Vec<(String, String)> {
         ("cg_columns".to_string(), cg.columns.to_string()),
         ("cg_labels".to_string(), cg.labels.to_string()),
         ("cg_converged".to_string(), cg.converged.to_string()),
+        ("cg_enumerated".to_string(), cg.enumerated.to_string()),
+        (
+            "cg_secs".to_string(),
+            format!(
+                "lp {:.2} pricing {:.2} listing {:.2} integer {:.2}",
+                cg.secs[0], cg.secs[1], cg.secs[2], cg.secs[3]
+            ),
+        ),
     ];
     if let Some(b) = cg.bound {
         s.push(("cg_bound".into(), format!("{b:.9}")));

@@ -39,6 +39,7 @@ mod rows;
 mod run;
 mod warm;
 
+use std::collections::HashSet;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
@@ -233,13 +234,55 @@ impl MipOutcome {
 }
 
 /// A restriction of the model for a partial solve: fixed locations and a
-/// chain of events whose relative order is fixed.
+/// chain of events whose relative order is fixed; or, for a whole solve,
+/// the flexible nodes that may be used per segment.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub(crate) struct Restriction {
     /// Per event, the only location allowed.
     pub loc: Vec<Option<usize>>,
     /// Events that keep this relative order.
     pub chain: Vec<usize>,
+    /// Per segment (between skeleton events), the flexible (event,
+    /// location) nodes allowed; `None`: all.
+    pub nodes: Option<Vec<Vec<(usize, usize)>>>,
+    /// Per segment, drives between two flexible nodes left out.
+    pub banned: Vec<HashSet<((usize, usize), (usize, usize))>>,
+}
+
+impl Restriction {
+    /// A partial solve (ALNS's repair), not a whole trip within nodes.
+    pub(crate) fn partial(&self) -> bool {
+        self.nodes.is_none()
+    }
+}
+
+/// Solves the whole trip like [`solve_exact`] with only the flexible
+/// (event, location) nodes of `nodes[s]` allowed in segment s and without
+/// the drives `banned[s]` between two of them (what no plan better than the
+/// warm start uses may be left out; the warm start's own must be kept).
+pub fn solve_exact_within(
+    inst: &Instance,
+    warm: Option<&[Stop]>,
+    nodes: Vec<Vec<(usize, usize)>>,
+    banned: Vec<HashSet<((usize, usize), (usize, usize))>>,
+    opts: &MipOptions,
+    ctx: &Context,
+) -> MipOutcome {
+    let r = Restriction {
+        loc: vec![None; inst.n()],
+        chain: Vec::new(),
+        nodes: Some(nodes),
+        banned,
+    };
+    run::run(
+        inst,
+        Some(&r),
+        warm,
+        opts,
+        ctx.progress,
+        &ctx.cancel,
+        ctx.elapsed_s(),
+    )
 }
 
 /// Solves the trip exactly, warm-started from `warm` (any plan; used when
@@ -277,6 +320,8 @@ pub fn repair(
     let mut r = Restriction {
         loc: vec![None; inst.n()],
         chain: Vec::with_capacity(kept.len()),
+        nodes: None,
+        banned: Vec::new(),
     };
     for s in kept.iter().filter(|s| !removed.contains(&(s.ev as usize))) {
         if let Some(l) = r.loc.get_mut(s.ev as usize) {

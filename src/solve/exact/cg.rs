@@ -17,6 +17,11 @@ use crate::instance::{Instance, NEVER_AFTER, Secs};
 /// Integer master solves with no-good rows at most.
 const MAX_NOGOODS: usize = 30;
 
+/// Columns above which the integer master is not tried (HiGHS took more
+/// than 15 s on 63,000 listed routes of a 30-event trip; the restricted MIP
+/// is then the better use of the time).
+const MAX_INTEGER_COLUMNS: usize = 20_000;
+
 /// Limits of the root column generation (all deterministic but the deadline).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CgOptions {
@@ -24,8 +29,11 @@ pub struct CgOptions {
     pub enumerate: usize,
     /// Rounds (master LP + pricing of every segment) at most.
     pub max_rounds: usize,
-    /// Labels per pricing call at most; a call stopped by it gives no bound.
+    /// Labels per exact pricing call at most; a segment whose call stops
+    /// there takes the weaker bound of the (node, time bucket) relaxation.
     pub max_labels: usize,
+    /// Labels per heuristic pricing call at most (columns only).
+    pub heuristic_labels: usize,
     /// ng neighbourhood size.
     pub ng: usize,
     /// Routes added per segment and round at most.
@@ -40,6 +48,7 @@ impl Default for CgOptions {
             enumerate: 200_000,
             max_rounds: 400,
             max_labels: 400_000,
+            heuristic_labels: 40_000,
             ng: 8,
             keep: 20,
             deadline: None,
@@ -70,6 +79,15 @@ pub struct CgOutcome {
     pub proven: bool,
     /// Why no bound could be computed, if so.
     pub note: Option<String>,
+    /// Seconds in the master LPs, pricing, listing and integer masters.
+    pub secs: [f64; 4],
+    /// Per segment, the flexible (event, location) nodes a plan better than
+    /// `upper` can visit there (reduced-cost elimination with the best
+    /// round's duals); `None` without an upper bound or an exact round.
+    pub allowed: Option<Vec<Vec<(usize, usize)>>>,
+    /// Per segment, drives between two allowed nodes that no plan better
+    /// than `upper` takes there.
+    pub banned: Vec<Vec<((usize, usize), (usize, usize))>>,
 }
 
 /// Root column generation from the plan `warm` (its objective `upper`
@@ -110,8 +128,13 @@ pub fn root(
             d.saturating_duration_since(Instant::now()).as_secs_f64()
         })
     };
+    // The segments as priced: nodes no plan better than `upper` uses dropped.
+    let mut work = segs.clone();
+    let mut eliminated = false;
+    out.banned = vec![Vec::new(); segs.len()];
+    let tol = upper.map_or(0.0, |u| 1e-9 * u.abs().max(1.0));
     let mut best: Option<f64> = None;
-    // The last round's duals, least reduced costs and bound, when exact.
+    // The best exact round's duals, least reduced costs and bound.
     let mut last: Option<(Vec<f64>, Vec<f64>, f64)> = None;
     // Heuristic pricing while it finds columns, then exact pricing.
     let mut heuristic = true;
@@ -119,29 +142,41 @@ pub fn root(
         if cancel.load(Ordering::Relaxed) || left(opts) <= 0.0 {
             break;
         }
-        let Some(lp) = master::solve(inst, &lay, &cols, false, left(opts), &[]) else {
+        let t = Instant::now();
+        let lp = master::solve(inst, &lay, &cols, false, left(opts), &[]);
+        out.secs[0] += t.elapsed().as_secs_f64();
+        let Some(lp) = lp else {
             out.note = Some("the master LP did not solve".into());
             break;
         };
         out.rounds += 1;
         out.lp = Some(lp.value);
         let mut mins = Vec::with_capacity(segs.len());
+        let mut inexact = Vec::new();
         let (mut exact, mut added) = (true, 0);
+        let t = Instant::now();
         for s in 0..segs.len() {
             let p = lay.prices(inst, &segs, s, &lp.duals);
             let priced = pricing::price(
                 inst,
-                &segs[s],
+                &work[s],
                 &p,
                 &ng,
                 horizons[s],
                 opts.keep,
-                opts.max_labels,
+                if heuristic {
+                    opts.heuristic_labels
+                } else {
+                    opts.max_labels
+                },
                 opts.deadline,
                 heuristic,
             );
             out.labels += priced.labels;
             exact &= priced.exact;
+            if !priced.exact {
+                inexact.push(s);
+            }
             mins.push(priced.min);
             for (rc, entry, flex, close) in priced.routes {
                 if rc - lp.duals[s] >= -1e-9 {
@@ -152,23 +187,66 @@ pub fn root(
                 }
             }
         }
+        out.secs[1] += t.elapsed().as_secs_f64();
         if heuristic {
             heuristic = added > 0;
             continue;
         }
         heuristic = true;
-        if exact {
-            let l = lay.lagrangian(inst, &lp.duals, &mins);
-            if l.is_finite() {
-                best = Some(best.map_or(l, |b: f64| b.max(l)));
-                last = Some((lp.duals.clone(), mins.clone(), l));
-            }
-        } else {
+        if !exact {
             out.note = Some(format!(
                 "a pricing call hit the label limit ({})",
                 opts.max_labels
             ));
         }
+        // Segments whose pricing stopped take the relaxation's bound.
+        let t = Instant::now();
+        let y = &lp.duals;
+        let relax = |s: usize| {
+            let p = lay.prices(inst, &segs, s, y);
+            enumerate::node_bounds(inst, &work[s], &p, horizons[s], opts.deadline)
+        };
+        let mut lbs: Vec<Option<enumerate::Bounds>> = vec![None; segs.len()];
+        let mut bounded = true;
+        for &s in &inexact {
+            lbs[s] = relax(s);
+            match &lbs[s] {
+                Some(b) => mins[s] = b.least,
+                None => bounded = false,
+            }
+        }
+        let l = lay.lagrangian(inst, y, &mins);
+        if bounded && l.is_finite() && best.is_none_or(|b| l > b) {
+            best = Some(l);
+            // Nodes no plan better than u can use in a segment are dropped.
+            if let Some(u) = upper {
+                for s in 0..segs.len() {
+                    if lbs[s].is_none() {
+                        lbs[s] = relax(s);
+                    }
+                }
+                for s in 0..segs.len() {
+                    if let Some(b) = &lbs[s] {
+                        let thr = mins[s] + (u - l) + tol;
+                        let nodes = &work[s].nodes;
+                        let n = nodes.len();
+                        for (j, k) in (0..n * n).map(|x| (x / n, x % n)) {
+                            if b.through[j] <= thr && b.through[k] <= thr && b.arcs[j * n + k] > thr
+                            {
+                                out.banned[s].push((nodes[j], nodes[k]));
+                            }
+                        }
+                        let mut it = b.through.iter();
+                        work[s]
+                            .nodes
+                            .retain(|_| it.next().is_some_and(|&b| b <= thr));
+                        eliminated = true;
+                    }
+                }
+            }
+            last = Some((lp.duals.clone(), mins.clone(), l));
+        }
+        out.secs[2] += t.elapsed().as_secs_f64();
         if added == 0 {
             out.converged = exact;
             break;
@@ -178,11 +256,14 @@ pub fn root(
     // A bound from a horizon holds for plans better than `upper` only.
     out.bound = best.map(|b| {
         let b = b - 1e-9 * b.abs().max(1.0);
-        match (capped, upper) {
+        match (capped || eliminated, upper) {
             (true, Some(u)) => b.min(u),
             _ => b,
         }
     });
+    if eliminated {
+        out.allowed = Some(work.iter().map(|s| s.nodes.clone()).collect());
+    }
     let (Some(u), Some((y, mins, l)), true) = (upper, last, out.converged) else {
         if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) {
             out.plan = integer_plan(inst, &lay, &cols, left(opts), &[]).map(|p| (p.0, p.1));
@@ -192,10 +273,10 @@ pub fn root(
     if super::proves(u, l) || opts.enumerate == 0 {
         return out;
     }
-    // Every plan better than u uses routes within the gap in every segment.
-    let tol = 1e-9 * u.abs().max(1.0);
     let mut complete = true;
-    for (s, seg) in segs.iter().enumerate() {
+    let t = Instant::now();
+    // Every plan better than u uses in each segment a route within the gap.
+    for (s, seg) in work.iter().enumerate() {
         let p = lay.prices(inst, &segs, s, &y);
         let thr = mins[s] + (u - l) + tol;
         match enumerate::routes(
@@ -204,7 +285,9 @@ pub fn root(
             &p,
             horizons[s],
             thr,
-            opts.enumerate,
+            opts.enumerate
+                .min(MAX_INTEGER_COLUMNS.saturating_sub(out.enumerated))
+                .max(1),
             opts.deadline,
         ) {
             Some(rs) => {
@@ -218,10 +301,11 @@ pub fn root(
             None => complete = false,
         }
     }
+    out.secs[2] += t.elapsed().as_secs_f64();
     out.columns = cols.len();
     if !complete {
         out.note = Some(format!(
-            "more than {} routes within the gap",
+            "more routes within the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
             opts.enumerate
         ));
         return out;
@@ -234,8 +318,10 @@ pub fn root(
         if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
             return out;
         }
-        let Some((route, cost, z, picked)) = integer_plan(inst, &lay, &cols, left(opts), &nogoods)
-        else {
+        let t = Instant::now();
+        let plan = integer_plan(inst, &lay, &cols, left(opts), &nogoods);
+        out.secs[3] += t.elapsed().as_secs_f64();
+        let Some((route, cost, z, picked)) = plan else {
             return out;
         };
         let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));

@@ -19,6 +19,21 @@ use crate::instance::{Instance, Kind, NEVER_AFTER, Secs};
 /// A route: entry, flexible stops, closer stop.
 pub(crate) type Route = (usize, Vec<Stop>, Option<Stop>);
 
+/// Lower bounds on reduced costs of a segment's routes ([`node_bounds`]).
+#[derive(Debug, Clone)]
+pub(crate) struct Bounds {
+    /// Of every route.
+    pub least: f64,
+    /// Per node, of the routes that visit it.
+    pub through: Vec<f64>,
+    /// Per pair of nodes `j·n + k`, of the routes that drive from j to k.
+    pub arcs: Vec<f64>,
+}
+
+/// Search steps per segment at most when listing (else no listing: on
+/// 30-event trips a listing that overflows spent up to 8 s before it did).
+const MAX_CALLS: u64 = 1_000_000;
+
 /// Buckets at most this many per segment (else no enumeration).
 const MAX_BUCKETS: i64 = 6_000;
 
@@ -86,8 +101,8 @@ impl Ctx<'_> {
 }
 
 /// Every elementary route of `seg` with reduced cost ≤ `threshold`, or
-/// `None` when more than `limit` exist, the time span is too long or the
-/// deadline passes.
+/// `None` when more than `limit` exist, the search takes more than
+/// [`MAX_CALLS`] steps, the time span is too long or the deadline passes.
 pub(crate) fn routes(
     inst: &Instance,
     seg: &Segment,
@@ -106,6 +121,27 @@ pub(crate) fn routes(
         deadline,
         calls: Cell::new(0),
     };
+    let grid = grid(&cx)?;
+    let comp = completion(&cx, grid);
+    let mut out = Vec::new();
+    let mut path: Vec<Stop> = Vec::new();
+    for (k, x) in seg.entries.iter().enumerate() {
+        let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
+        let ok = dfs(
+            &cx, &comp, grid, k, x.loc, x.depart, c0, 0, threshold, limit, &mut path, &mut out,
+        );
+        if !ok {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+/// The time grid of a segment: first departure, bucket length (no longer
+/// than the shortest stay, so every visit moves at least one bucket on),
+/// bucket count; `None` when the span is too long.
+fn grid(cx: &Ctx) -> Option<(Secs, Secs, usize)> {
+    let (inst, seg) = (cx.inst, cx.seg);
     let min_dur = seg
         .nodes
         .iter()
@@ -114,7 +150,7 @@ pub(crate) fn routes(
         .unwrap_or(60);
     let bucket = min_dur.clamp(1, 60);
     let t0 = seg.entries.iter().map(|x| x.depart).min()?;
-    let end = latest_arrival(inst, seg.closer).min(horizon);
+    let end = latest_arrival(inst, seg.closer).min(cx.horizon);
     let end = if end >= NEVER_AFTER {
         seg.nodes
             .iter()
@@ -131,9 +167,15 @@ pub(crate) fn routes(
     if !(0..=MAX_BUCKETS).contains(&nb) {
         return None;
     }
-    let nb = nb as usize;
+    Some((t0, bucket, nb as usize))
+}
+
+/// `comp[j][b]`: the least completion cost (closer included) leaving node
+/// j at the start of bucket b, without elementarity: a lower bound for every
+/// departure in that bucket (leaving earlier is never worse).
+fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Vec<Vec<f64>> {
+    let (inst, seg) = (cx.inst, cx.seg);
     let n = seg.nodes.len();
-    // comp[j][b]: least completion cost leaving node j at t0 + b·bucket or later.
     let mut comp = vec![vec![f64::INFINITY; nb + 1]; n];
     for b in (0..nb).rev() {
         let t = t0 + b as Secs * bucket;
@@ -158,29 +200,97 @@ pub(crate) fn routes(
             comp[j][b] = best;
         }
     }
-    let mut out = Vec::new();
-    let mut path: Vec<Stop> = Vec::new();
+    comp
+}
+
+/// A lower bound on the reduced cost of every route of `seg`, per node of
+/// every route that visits it, and per pair of nodes (`[j·n + k]`) of every
+/// route that drives from j to k (`+∞`: none can); `None` when the span is
+/// too long or the deadline passes. A forward pass over (node, bucket)
+/// like [`completion`]'s, times rounded down to the bucket's start (which
+/// only makes what follows cheaper), joined with the completion bound.
+pub(crate) fn node_bounds(
+    inst: &Instance,
+    seg: &Segment,
+    p: &Prices,
+    horizon: Secs,
+    deadline: Option<Instant>,
+) -> Option<Bounds> {
+    let cx = Ctx {
+        inst,
+        seg,
+        p,
+        horizon,
+        closer_exits: seg.closer.map(|ev| exits(inst, ev)),
+        deadline,
+        calls: Cell::new(0),
+    };
+    let grid = grid(&cx)?;
+    let (t0, bucket, nb) = grid;
+    let comp = completion(&cx, grid);
+    if deadline.is_some_and(|d| Instant::now() >= d) {
+        return None;
+    }
+    let n = seg.nodes.len();
+    let at = |g: Secs| (((g - t0) / bucket).max(0) as usize).min(nb);
+    // fwd[j][b]: the least cost of a partial route leaving node j in bucket b.
+    let mut fwd = vec![vec![f64::INFINITY; nb + 1]; n];
+    let mut direct = f64::INFINITY;
+    let mut arcs = vec![f64::INFINITY; n * n];
     for (k, x) in seg.entries.iter().enumerate() {
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
-        let ok = dfs(
-            &cx,
-            &comp,
-            (t0, bucket, nb),
-            k,
-            x.loc,
-            x.depart,
-            c0,
-            0,
-            threshold,
-            limit,
-            &mut path,
-            &mut out,
-        );
-        if !ok {
-            return None;
+        cx.close(x.loc, x.depart, |rc, _| direct = direct.min(c0 + rc));
+        for j in 0..n {
+            for charge in [false, true] {
+                if charge && !inst.can_charge(seg.nodes[j].1) {
+                    continue;
+                }
+                if let Some((g, c)) = cx.visit(x.loc, x.depart, j, charge) {
+                    let b = at(g);
+                    fwd[j][b] = fwd[j][b].min(c0 + c);
+                }
+            }
         }
     }
-    Some(out)
+    for b in 0..nb {
+        let t = t0 + b as Secs * bucket;
+        for j in 0..n {
+            let f = fwd[j][b];
+            if !f.is_finite() {
+                continue;
+            }
+            let loc = seg.nodes[j].1;
+            for k in 0..n {
+                if seg.nodes[k].0 == seg.nodes[j].0 {
+                    continue;
+                }
+                for charge in [false, true] {
+                    if charge && !inst.can_charge(seg.nodes[k].1) {
+                        continue;
+                    }
+                    if let Some((g, c)) = cx.visit(loc, t, k, charge) {
+                        let gb = at(g).max(b + 1);
+                        fwd[k][gb] = fwd[k][gb].min(f + c);
+                        let a = &mut arcs[j * n + k];
+                        *a = a.min(f + c + comp[k][gb]);
+                    }
+                }
+            }
+        }
+    }
+    let through: Vec<f64> = (0..n)
+        .map(|j| {
+            (0..=nb)
+                .map(|b| fwd[j][b] + comp[j][b])
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    let least = through.iter().copied().fold(direct, f64::min);
+    Some(Bounds {
+        least,
+        through,
+        arcs,
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -200,7 +310,9 @@ fn dfs(
 ) -> bool {
     let (t0, bucket, nb) = grid;
     cx.calls.set(cx.calls.get() + 1);
-    if cx.calls.get().is_multiple_of(4096) && cx.deadline.is_some_and(|d| Instant::now() >= d) {
+    if cx.calls.get() > MAX_CALLS
+        || (cx.calls.get().is_multiple_of(4096) && cx.deadline.is_some_and(|d| Instant::now() >= d))
+    {
         return false;
     }
     let mut full = false;

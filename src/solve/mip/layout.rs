@@ -82,9 +82,14 @@ impl<'a> Work<'a> {
                 });
                 continue;
             }
+            let allowed = |s: usize| {
+                restrict
+                    .and_then(|r| r.nodes.as_ref())
+                    .is_none_or(|n| n.get(s).is_some_and(|v| v.contains(&(i, u.loc))))
+            };
             for s in 0..segs {
                 let earliest = win.open.max(seg_start[s]);
-                if seg_start[s] <= win.close && earliest + win.dur <= seg_close[s] {
+                if seg_start[s] <= win.close && earliest + win.dur <= seg_close[s] && allowed(s) {
                     nodes.push(Node {
                         seg: s,
                         next_seg: s,
@@ -103,12 +108,26 @@ impl<'a> Work<'a> {
         });
         let end = nodes.len() - 1;
         let nn = nodes.len();
+        // Drives between flexible nodes of one segment the caller left out.
+        let banned = |a: &Node, b: &Node| {
+            let (Some(ea), Some(eb)) = (a.ev, b.ev) else {
+                return false;
+            };
+            a.seg == a.next_seg
+                && b.seg == b.next_seg
+                && a.seg == b.seg
+                && restrict
+                    .and_then(|r| r.banned.get(a.seg))
+                    .is_some_and(|h| h.contains(&((ea, a.loc), (eb, b.loc))))
+        };
         let mut cut = vec![None; nn * nn];
         for u in 0..nn {
             for v in 0..nn {
                 let same = nodes[u].ev.is_some() && nodes[u].ev == nodes[v].ev;
                 let other_seg = nodes[u].next_seg != nodes[v].seg;
                 if u == v || u == end || v == 0 || (u == 0 && v == end) || same || other_seg {
+                    cut[u * nn + v] = Some(Cut::Invalid);
+                } else if banned(&nodes[u], &nodes[v]) {
                     cut[u * nn + v] = Some(Cut::Invalid);
                 }
             }

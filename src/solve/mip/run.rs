@@ -157,7 +157,11 @@ pub(crate) fn run(
         // evaluator reaches its value.
         // A partial solve (ALNS's exact repair) keeps its one round: the
         // better of the incumbent's flags and the greedy planner's.
-        let limit = if restrict.is_some() { 0 } else { CURVE_ROUNDS };
+        let limit = if restrict.is_some_and(Restriction::partial) {
+            0
+        } else {
+            CURVE_ROUNDS
+        };
         match curve_round(inst, &p, &mut m, &x, &mut out) {
             Some(()) if rounds < limit => rounds += 1,
             _ => return out,
