@@ -11,7 +11,7 @@ use evplan::eval::{PlanMeta, Stop, evaluate, to_plan};
 use evplan::instance::Instance;
 use evplan::model::Trip;
 use evplan::solve::exact::{CgOptions, Exact, root};
-use evplan::solve::mip::Mip;
+use evplan::solve::mip::{Drive, Mip};
 use evplan::solve::{Context, NoProgress, Solution, Solver, StopRule, bfd, prepare};
 use evplan::verify::verify;
 use std::sync::atomic::AtomicBool;
@@ -133,7 +133,7 @@ fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
 fn route_allowed(
     inst: &Instance,
     allowed: &[Vec<(usize, usize)>],
-    banned: &[Vec<((usize, usize), (usize, usize))>],
+    banned: &[Vec<Drive>],
     route: &[Stop],
 ) -> bool {
     let (mut s, mut prev) = (0, None);

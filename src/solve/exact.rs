@@ -22,7 +22,7 @@ use std::time::Instant;
 
 pub use cg::{CgOptions, CgOutcome, root};
 
-use super::mip::{MipOptions, MipStatus, solve_exact, solve_exact_within};
+use super::mip::{Drive, MipOptions, MipStatus, solve_exact, solve_exact_within};
 use super::tabu::Tabu;
 use super::{Context, ProgressEvent, Solution, Solver, StopRule, bfd};
 use crate::eval::{Stop, evaluate};
@@ -204,7 +204,7 @@ impl Solver for Exact {
 fn with_route(
     inst: &Instance,
     mut nodes: Vec<Vec<(usize, usize)>>,
-    banned: &[Vec<((usize, usize), (usize, usize))>],
+    banned: &[Vec<Drive>],
     route: &[Stop],
 ) -> (Vec<Vec<(usize, usize)>>, Vec<Banned>) {
     let mut out: Vec<Banned> = banned.iter().map(|v| v.iter().copied().collect()).collect();
@@ -229,7 +229,7 @@ fn with_route(
 }
 
 /// Drives between two flexible nodes of one segment.
-type Banned = HashSet<((usize, usize), (usize, usize))>;
+type Banned = HashSet<Drive>;
 
 /// "kept / all" flexible (event, location, segment) nodes.
 fn kept_share(inst: &Instance, nodes: &[Vec<(usize, usize)>]) -> String {

@@ -12,7 +12,8 @@
 //!   plans and the right days); then TS from the best plan for the rest
 //!   (small moves polish); for N ≤ [`HybridParams::mip_max_events`] (N < 15
 //!   when the budget is iterations only, since then only a node limit bounds
-//!   the MIP), the MIP warm-started from the best plan gets
+//!   the MIP), the proof phase — `mip`, or `exact` from
+//!   [`EXACT_PROOF_FROM`] events — warm-started from the best plan gets
 //!   [`HybridParams::mip_share`] of the budget at the end and reports a
 //!   proven bound and gap. Measured against the paper's
 //!   rule in docs/heuristics.md.
@@ -177,6 +178,7 @@ enum Method {
     Aco,
     Ils,
     Mip,
+    Exact,
 }
 
 impl Method {
@@ -187,9 +189,20 @@ impl Method {
             Method::Aco => "aco",
             Method::Ils => "ils",
             Method::Mip => "mip",
+            Method::Exact => "exact",
         }
     }
+
+    /// A proof phase (runs last, may take all the time left).
+    fn proves(self) -> bool {
+        matches!(self, Method::Mip | Method::Exact)
+    }
 }
+
+/// Anytime: the proof phase runs `exact` from this many events on, `mip`
+/// below (docs/benchmarks.md, "Exact": at 20 events `exact` proved 9 of 10
+/// trips within 15 s, `mip` 7, though `mip` was faster where it proved).
+pub const EXACT_PROOF_FROM: usize = 20;
 
 /// The anytime policy's heuristic phases after ALNS.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -308,8 +321,7 @@ impl Hybrid {
     /// has stalled ([`phase::Watchdog`]). The budget is the hard cap.
     fn run_early(&self, run: &mut phase::Run, plan: &[(Method, StopRule)]) {
         let early = run.ctx.stop.early;
-        let (heuristics, exact): (Vec<_>, Vec<_>) =
-            plan.iter().partition(|(m, _)| *m != Method::Mip);
+        let (heuristics, exact): (Vec<_>, Vec<_>) = plan.iter().partition(|(m, _)| !m.proves());
         let mut phase_no = 0u64;
         let budget = Budget::of(&run.ctx.stop);
         let done = |run: &phase::Run| {
@@ -406,7 +418,12 @@ impl Hybrid {
             .map(|(m, share)| (m, budget.share(heuristic * share, None)))
             .collect();
         if mip {
-            plan.push((Method::Mip, budget.share(p.mip_share, None)));
+            let method = if n >= EXACT_PROOF_FROM {
+                Method::Exact
+            } else {
+                Method::Mip
+            };
+            plan.push((method, budget.share(p.mip_share, None)));
         }
         plan
     }
@@ -433,7 +450,7 @@ fn run_phase(run: &mut phase::Run, method: Method, stop: StopRule, phase_no: u64
     // With an early stop and a time limit, the MIP stops when its incumbent
     // has stalled (HiGHS obeys only its cancel flag).
     let watchdog = match stop.early {
-        Some(p) if method == Method::Mip && stop.time_limit.is_some() => Some(Watchdog::new(
+        Some(p) if method.proves() && stop.time_limit.is_some() => Some(Watchdog::new(
             &relay,
             Arc::clone(&run.ctx.cancel),
             p,

@@ -233,6 +233,9 @@ impl MipOutcome {
     }
 }
 
+/// A drive between two flexible (event, location) nodes of one segment.
+pub type Drive = ((usize, usize), (usize, usize));
+
 /// A restriction of the model for a partial solve: fixed locations and a
 /// chain of events whose relative order is fixed; or, for a whole solve,
 /// the flexible nodes that may be used per segment.
@@ -246,7 +249,7 @@ pub(crate) struct Restriction {
     /// location) nodes allowed; `None`: all.
     pub nodes: Option<Vec<Vec<(usize, usize)>>>,
     /// Per segment, drives between two flexible nodes left out.
-    pub banned: Vec<HashSet<((usize, usize), (usize, usize))>>,
+    pub banned: Vec<HashSet<Drive>>,
 }
 
 impl Restriction {
@@ -264,7 +267,7 @@ pub fn solve_exact_within(
     inst: &Instance,
     warm: Option<&[Stop]>,
     nodes: Vec<Vec<(usize, usize)>>,
-    banned: Vec<HashSet<((usize, usize), (usize, usize))>>,
+    banned: Vec<HashSet<Drive>>,
     opts: &MipOptions,
     ctx: &Context,
 ) -> MipOutcome {

@@ -87,7 +87,7 @@ pub struct CgOutcome {
     pub allowed: Option<Vec<Vec<(usize, usize)>>>,
     /// Per segment, drives between two allowed nodes that no plan better
     /// than `upper` takes there.
-    pub banned: Vec<Vec<((usize, usize), (usize, usize))>>,
+    pub banned: Vec<Vec<crate::solve::mip::Drive>>,
 }
 
 /// Root column generation from the plan `warm` (its objective `upper`
@@ -188,18 +188,14 @@ pub fn root(
             }
         }
         out.secs[1] += t.elapsed().as_secs_f64();
-        if heuristic {
-            heuristic = added > 0;
-            continue;
-        }
-        heuristic = true;
-        if !exact {
+        if !heuristic && !exact {
             out.note = Some(format!(
                 "a pricing call hit the label limit ({})",
                 opts.max_labels
             ));
         }
-        // Segments whose pricing stopped take the relaxation's bound.
+        // Segments whose pricing stopped or was heuristic take the
+        // relaxation's bound.
         let t = Instant::now();
         let y = &lp.duals;
         let relax = |s: usize| {
@@ -247,6 +243,11 @@ pub fn root(
             last = Some((lp.duals.clone(), mins.clone(), l));
         }
         out.secs[2] += t.elapsed().as_secs_f64();
+        if heuristic {
+            heuristic = added > 0;
+            continue;
+        }
+        heuristic = true;
         if added == 0 {
             out.converged = exact;
             break;

@@ -125,9 +125,8 @@ impl<'a> Work<'a> {
             for v in 0..nn {
                 let same = nodes[u].ev.is_some() && nodes[u].ev == nodes[v].ev;
                 let other_seg = nodes[u].next_seg != nodes[v].seg;
-                if u == v || u == end || v == 0 || (u == 0 && v == end) || same || other_seg {
-                    cut[u * nn + v] = Some(Cut::Invalid);
-                } else if banned(&nodes[u], &nodes[v]) {
+                let ends = u == end || v == 0 || (u == 0 && v == end);
+                if u == v || ends || same || other_seg || banned(&nodes[u], &nodes[v]) {
                     cut[u * nn + v] = Some(Cut::Invalid);
                 }
             }
