@@ -188,14 +188,18 @@ pub fn root(
             }
         }
         out.secs[1] += t.elapsed().as_secs_f64();
-        if !heuristic && !exact {
+        if heuristic {
+            heuristic = added > 0;
+            continue;
+        }
+        heuristic = true;
+        if !exact {
             out.note = Some(format!(
                 "a pricing call hit the label limit ({})",
                 opts.max_labels
             ));
         }
-        // Segments whose pricing stopped or was heuristic take the
-        // relaxation's bound.
+        // Segments whose pricing stopped take the relaxation's bound.
         let t = Instant::now();
         let y = &lp.duals;
         let relax = |s: usize| {
@@ -243,11 +247,6 @@ pub fn root(
             last = Some((lp.duals.clone(), mins.clone(), l));
         }
         out.secs[2] += t.elapsed().as_secs_f64();
-        if heuristic {
-            heuristic = added > 0;
-            continue;
-        }
-        heuristic = true;
         if added == 0 {
             out.converged = exact;
             break;
