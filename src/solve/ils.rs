@@ -21,6 +21,7 @@
 //! - The best plan is the best by [`crate::solve::better`] (feasible first,
 //!   then f) among the local optima, confirmed by the evaluator.
 
+mod bound;
 pub mod granular;
 pub mod local;
 mod sums;
@@ -133,18 +134,20 @@ fn perturb<R: Rng>(
         .take(count)
         .collect();
     out.shuffle(rng);
-    let mut route: Vec<Stop> = s.route().to_vec();
-    let taken: Vec<Stop> = out
-        .iter()
-        .filter_map(|&e| route.iter().position(|st| st.ev == e))
-        .collect::<Vec<_>>()
-        .into_iter()
-        .map(|p| route[p])
-        .collect();
-    route.retain(|st| !out.contains(&st.ev));
-    s.replace(route);
+    let mut taken: Vec<Stop> = Vec::with_capacity(out.len());
+    for &e in &out {
+        let p = s.pos(e as usize);
+        if p < s.len() {
+            taken.push(s.remove(p));
+        }
+    }
     for old in taken {
-        let mut best: Option<(f64, usize, Stop)> = None;
+        let mut best: Option<(f64, usize, Stop, Summary)> = None;
+        // Where f grows with the km only (`km_weight`), a place costs at
+        // least f without the time warp plus the km it adds.
+        let km_w = local::km_weight(s);
+        let now = s.cat(s.prefix(0), s.suffix(0)).cost(inst);
+        let base = penalised(&now, lambda) - lambda * now.late_s as f64 / 60.0;
         for &loc in &inst.events[old.ev as usize].cands {
             let stop = Stop {
                 loc: loc as u32,
@@ -152,18 +155,25 @@ fn perturb<R: Rng>(
                 ..old
             };
             let node = Summary::stop(inst, &stop, 0.0);
+            let bound = km_w.filter(|_| node.charges == 0);
             for p in 0..=s.len() {
+                if let (Some(w), Some(b)) = (bound, &best) {
+                    let (a, z) = (s.loc(p as isize - 1), s.loc(p as isize));
+                    let m = &inst.matrix;
+                    let d = m.km(a, loc) + m.km(loc, z) - m.km(a, z);
+                    if d >= 0.0 && base + w * d >= b.0 {
+                        continue;
+                    }
+                }
                 let whole = s.cat(&s.cat(s.prefix(p), &node), s.suffix(p));
                 let v = penalised(&whole.cost(inst), lambda);
                 if best.as_ref().is_none_or(|b| v < b.0) {
-                    best = Some((v, p, stop));
+                    best = Some((v, p, stop, node));
                 }
             }
         }
-        if let Some((_, p, stop)) = best {
-            let mut r = s.route().to_vec();
-            r.insert(p, stop);
-            s.replace(r);
+        if let Some((_, p, stop, node)) = best {
+            s.insert(p, stop, node);
         }
     }
     let mut moved = out.clone();
@@ -297,6 +307,7 @@ impl Ils {
             ("neighbours".to_string(), p.neighbours.to_string()),
             ("moves_judged".to_string(), stats.judged.to_string()),
             ("moves_applied".to_string(), stats.applied.to_string()),
+            ("moves_skipped".to_string(), stats.skipped.to_string()),
             ("accepted".to_string(), accepted.to_string()),
             ("restarts".to_string(), restarts.to_string()),
             ("replans".to_string(), replans.to_string()),

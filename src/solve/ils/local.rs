@@ -3,7 +3,10 @@
 //! reversed) next to v, swap u and v, or reverse the piece between them
 //! (2-opt) so that u and v become adjacent. Every move is judged from the
 //! route's summaries ([`Sums`]) in O(log n), on the penalised cost with the
-//! search's own time-warp penalty; the first improving move is applied.
+//! search's own time-warp penalty; the first improving move is applied, in
+//! place on the summaries (O(n)). Where f is the driven km (plus terms that
+//! only grow with it), a move that drives more and cannot win back the
+//! current time warp is skipped on its O(1) km change, as PyVRP does.
 //!
 //! Only flexible stops move; a relocation may carry a stop past separators
 //! (to another day) and fixed events, whose order never changes.
@@ -13,6 +16,7 @@ use std::collections::VecDeque;
 use rand::Rng;
 use rand::seq::SliceRandom;
 
+pub use super::bound::{delta_km, km_weight};
 use super::sums::Sums;
 use crate::eval::{Cost, PENALTY_PER_BREAK, PENALTY_PER_SHORT_KM, Stop, Summary};
 
@@ -128,9 +132,9 @@ pub fn whole_after(s: &Sums, mv: &LsMove) -> Summary {
     }
 }
 
-/// The route after an allowed move (charge flags kept).
-pub fn apply(route: &[Stop], mv: &LsMove) -> Vec<Stop> {
-    let mut r = route.to_vec();
+/// The part `lo..hi` of the route an allowed move changes, and the old
+/// positions of the stops that fill it, in their new order.
+pub fn reorder(mv: &LsMove) -> (usize, usize, Vec<usize>) {
     match *mv {
         LsMove::Relocate {
             from,
@@ -138,21 +142,47 @@ pub fn apply(route: &[Stop], mv: &LsMove) -> Vec<Stop> {
             reversed,
             after,
         } => {
-            let mut block: Vec<Stop> = r.drain(from..from + len).collect();
-            if reversed {
-                block.reverse();
-            }
-            let at = if after >= (from + len) as isize {
-                after as usize + 1 - len
+            let block: Vec<usize> = if reversed {
+                (from..from + len).rev().collect()
             } else {
-                (after + 1) as usize
+                (from..from + len).collect()
             };
-            r.splice(at..at, block);
+            if after >= (from + len) as isize {
+                let t = after as usize;
+                let order = (from + len..=t).chain(block).collect();
+                (from, t + 1, order)
+            } else {
+                let t = (after + 1) as usize;
+                let order = block.into_iter().chain(t..from).collect();
+                (t, from + len, order)
+            }
         }
-        LsMove::Swap { i, j } => r.swap(i, j),
-        LsMove::Reverse { a, b } => r[a..=b].reverse(),
+        LsMove::Swap { i, j } => {
+            let order = std::iter::once(j)
+                .chain(i + 1..j)
+                .chain(std::iter::once(i))
+                .collect();
+            (i, j + 1, order)
+        }
+        LsMove::Reverse { a, b } => (a, b + 1, (a..=b).rev().collect()),
     }
+}
+
+/// The route after an allowed move (charge flags kept).
+pub fn apply(route: &[Stop], mv: &LsMove) -> Vec<Stop> {
+    let (lo, hi, order) = reorder(mv);
+    let mut r = route.to_vec();
+    for (k, &p) in order.iter().enumerate() {
+        r[lo + k] = route[p];
+    }
+    debug_assert!(hi - lo == order.len());
     r
+}
+
+/// Makes an allowed move on the summaries ([`Sums::permute`]).
+pub fn make(s: &mut Sums, mv: &LsMove) {
+    let (lo, hi, order) = reorder(mv);
+    s.permute(lo, hi, &order);
 }
 
 /// The moves that bring the stop at `i` next to the stop at `j` (`i ≠ j`).
@@ -197,6 +227,8 @@ pub struct LsStats {
     pub judged: u64,
     /// Moves applied.
     pub applied: u64,
+    /// Moves skipped by the km bound ([`km_weight`]) without a score.
+    pub skipped: u64,
 }
 
 /// Runs the local search under `lambda` from the stops of `todo` (every
@@ -214,6 +246,7 @@ pub fn descend<R: Rng>(
     todo: Option<&[u32]>,
 ) {
     let inst = s.inst();
+    s.refresh();
     let mut queue: VecDeque<u32> = match todo {
         Some(t) => t.iter().copied().collect(),
         None => {
@@ -227,8 +260,10 @@ pub fn descend<R: Rng>(
     for &e in &queue {
         queued[e as usize] = true;
     }
-    let whole = |s: &Sums| s.cat(s.prefix(0), s.suffix(0));
-    let mut current = penalised(&whole(s).cost(inst), lambda);
+    let whole = |s: &Sums| s.cat(s.prefix(0), s.suffix(0)).cost(inst);
+    let km_w = km_weight(s);
+    let mut now = whole(s);
+    let mut current = penalised(&now, lambda);
     let mut buf = Vec::with_capacity(32);
     let mut applied_in_pass = 0u64;
     loop {
@@ -252,7 +287,11 @@ pub fn descend<R: Rng>(
             continue;
         };
         queued[u as usize] = false;
-        let mut touched: Option<[usize; 6]> = None;
+        let mut touched = false;
+        let tol = 1e-12 * current.abs().max(1.0);
+        // What the current time warp costs: a move that drives more must
+        // gain more than this to improve (see `km_weight`).
+        let warp = lambda * now.late_s as f64 / 60.0;
         'neighbours: for &v in &neigh[u as usize] {
             let (i, j) = (s.pos(u as usize), s.pos(v as usize));
             buf.clear();
@@ -262,25 +301,30 @@ pub fn descend<R: Rng>(
                 if !allowed(s, mv) {
                     continue;
                 }
+                if let Some(w) = km_w {
+                    let d = delta_km(s, mv);
+                    if d >= 0.0 && w * d >= warp - tol {
+                        stats.skipped += 1;
+                        continue;
+                    }
+                }
                 stats.judged += 1;
                 let value = penalised(&whole_after(s, mv).cost(inst), lambda);
-                if value < current - 1e-12 * current.abs().max(1.0) {
-                    let route = apply(s.route(), mv);
-                    let n = route.len();
-                    touched = Some([
+                if value < current - tol {
+                    let n = s.len();
+                    let near = [
                         i.saturating_sub(1),
                         (i + 1).min(n - 1),
                         j.saturating_sub(1),
                         (j + 1).min(n - 1),
-                        i,
-                        j,
-                    ]);
-                    let old: Vec<u32> =
-                        touched.iter().flatten().map(|&p| s.route()[p].ev).collect();
-                    s.replace(route);
-                    current = penalised(&whole(s).cost(inst), lambda);
+                    ];
+                    let old: Vec<u32> = near.iter().map(|&p| s.route()[p].ev).collect();
+                    make(s, mv);
+                    now = whole(s);
+                    current = penalised(&now, lambda);
                     stats.applied += 1;
                     applied_in_pass += 1;
+                    touched = true;
                     for e in old.into_iter().chain([u, v]) {
                         if !queued[e as usize] && !neigh[e as usize].is_empty() {
                             queued[e as usize] = true;
@@ -291,9 +335,10 @@ pub fn descend<R: Rng>(
                 }
             }
         }
-        if touched.is_some() && !queued[u as usize] {
+        if touched && !queued[u as usize] {
             queued[u as usize] = true;
             queue.push_back(u);
         }
     }
+    s.refresh();
 }

@@ -1,10 +1,12 @@
 //! Tests of the iterated local search's move evaluation.
 
-use rand::SeedableRng;
 use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::local::{LsMove, LsStats, allowed, apply, descend, moves_between, whole_after};
+use super::local::{
+    LsMove, LsStats, allowed, apply, delta_km, descend, km_weight, make, moves_between, whole_after,
+};
 use super::*;
 use crate::bench::generate::{GenParams, generate};
 use crate::eval::evaluate;
@@ -204,4 +206,133 @@ fn same_seed_and_iterations_give_the_same_plan_never_worse_than_the_start() {
     let start = evaluate(&inst, &bfd_route(&inst));
     assert!(!crate::solve::better(&start, &a.cost));
     assert!(keeps_order(&inst, &a.route));
+}
+
+/// The summaries of `got` equal those of a fresh [`Sums`] of its route:
+/// every prefix, suffix and piece in both directions (to rounding in km).
+fn assert_same_summaries(got: &Sums, what: &str) {
+    let inst = got.inst();
+    let want = Sums::new(inst, got.route().to_vec());
+    let same = |x: &Summary, y: &Summary| {
+        x.time == y.time
+            && x.close == y.close
+            && (x.km - y.km).abs() < 1e-6
+            && (x.range.pen - y.range.pen).abs() < 1e-6
+            && x.first == y.first
+            && x.last == y.last
+    };
+    for p in 0..=got.len() {
+        assert!(same(got.prefix(p), want.prefix(p)), "{what}: prefix {p}");
+        assert!(same(got.suffix(p), want.suffix(p)), "{what}: suffix {p}");
+        if p < got.len() {
+            assert_eq!(got.pos(got.route()[p].ev as usize), p, "{what}: pos {p}");
+        }
+    }
+    for a in 0..got.len() {
+        for b in a + 1..=got.len() {
+            for rev in [false, true] {
+                let (x, y) = (got.seg(a, b, rev), want.seg(a, b, rev));
+                assert!(
+                    same(&x.expect("piece"), &y.expect("piece")),
+                    "{what}: {a}..{b}"
+                );
+            }
+            assert!(
+                (got.inner_km(a, b - 1, true) - want.inner_km(a, b - 1, true)).abs() < 1e-6,
+                "{what}: km {a}..{b}"
+            );
+        }
+    }
+}
+
+#[test]
+fn moves_made_in_place_leave_the_summaries_of_a_fresh_build() {
+    for seed in 0..4u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let inst = instance(14 + 2 * seed as usize, (seed % 2) as usize + 1, seed);
+        let mut s = Sums::new(&inst, random_route(&inst, &mut rng));
+        let mut buf = Vec::new();
+        let mut made = 0;
+        for _ in 0..40 {
+            let (i, j) = (rng.random_range(0..s.len()), rng.random_range(0..s.len()));
+            buf.clear();
+            moves_between(i, j, &mut buf);
+            let Some(mv) = buf.iter().copied().find(|m| i != j && allowed(&s, m)) else {
+                continue;
+            };
+            let want = apply(s.route(), &mv);
+            make(&mut s, &mv);
+            assert_eq!(s.route(), want.as_slice(), "{mv:?}");
+            assert_same_summaries(&s, &format!("seed {seed} after {mv:?}"));
+            made += 1;
+        }
+        assert!(made > 10, "seed {seed}: {made} moves");
+        // Cut and grow, then refresh: the same as a fresh build too.
+        let st = s.remove(3);
+        let node = *Sums::new(&inst, vec![st]).node(0);
+        s.insert(s.len() - 1, st, node);
+        s.refresh();
+        assert_same_summaries(&s, &format!("seed {seed} after remove and insert"));
+        assert_eq!(s.cost(), evaluate(&inst, s.route()));
+    }
+}
+
+#[test]
+fn the_km_change_of_every_move_equals_the_summaries() {
+    let mut checked = 0;
+    for seed in 0..4u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let inst = instance(13 + 3 * seed as usize, (seed % 3) as usize + 1, seed);
+        let s = Sums::new(&inst, random_route(&inst, &mut rng));
+        let km = s.cat(s.prefix(0), s.suffix(0)).km;
+        let mut buf = Vec::new();
+        for i in 0..s.len() {
+            for j in (0..s.len()).filter(|&j| j != i) {
+                buf.clear();
+                moves_between(i, j, &mut buf);
+                for mv in buf.iter().filter(|m| allowed(&s, m)) {
+                    let want = whole_after(&s, mv).km - km;
+                    let got = delta_km(&s, mv);
+                    assert!((got - want).abs() < 1e-6, "{mv:?}: {got} vs {want}");
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+}
+
+#[test]
+fn the_km_bound_skips_no_improving_move() {
+    // Time without weight: f grows with the km only, so a move that drives
+    // more improves only by the time warp it removes.
+    let mut skipped = 0;
+    for seed in 0..4u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut inst = instance(16 + 2 * seed as usize, 1, seed);
+        inst.weights.time = 0.0;
+        let s = Sums::new(&inst, random_route(&inst, &mut rng));
+        let w = km_weight(&s).expect("no charging, no time weight");
+        let now = s.cat(s.prefix(0), s.suffix(0)).cost(&inst);
+        for lambda in [0.0, 0.01, 1.0] {
+            let current = penalised(&now, lambda);
+            let warp = lambda * now.late_s as f64 / 60.0;
+            let mut buf = Vec::new();
+            for i in 0..s.len() {
+                for j in (0..s.len()).filter(|&j| j != i) {
+                    buf.clear();
+                    moves_between(i, j, &mut buf);
+                    for mv in buf.iter().filter(|m| allowed(&s, m)) {
+                        let d = delta_km(&s, mv);
+                        if d >= 0.0 && w * d >= warp {
+                            let value = penalised(&whole_after(&s, mv).cost(&inst), lambda);
+                            assert!(value >= current - 1e-9, "{mv:?}: {value} < {current}");
+                            skipped += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(skipped > 100, "{skipped}");
 }
