@@ -309,13 +309,15 @@ impl<'a> Sums<'a> {
         &self.nodes[i]
     }
 
-    /// The plugged seconds of stop `i` (0 unless it charges).
+    /// The plugged seconds of stop `i` (0 unless it charges; of the
+    /// schedule the stop's summary was made from).
     pub fn plug(&self, i: usize) -> Secs {
         self.plug[i]
     }
 
-    /// The schedule of stop `i`.
+    /// The schedule of stop `i` (of the last [`Sums::refresh`]).
     pub fn visit(&self, i: usize) -> &Visit {
+        debug_assert!(self.exact, "Sums::visit before refresh");
         &self.visits[i]
     }
 
