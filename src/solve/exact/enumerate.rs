@@ -47,7 +47,26 @@ struct Ctx<'a> {
     calls: Cell<u64>,
 }
 
-impl Ctx<'_> {
+impl<'a> Ctx<'a> {
+    /// The search over one segment at these prices.
+    fn new(
+        inst: &'a Instance,
+        seg: &'a Segment,
+        p: &'a Prices,
+        horizon: Secs,
+        deadline: Option<Instant>,
+    ) -> Ctx<'a> {
+        Ctx {
+            inst,
+            seg,
+            p,
+            horizon,
+            closer_exits: seg.closer.map(|ev| exits(inst, ev)),
+            deadline,
+            calls: Cell::new(0),
+        }
+    }
+
     /// The cheapest way to close from `loc` leaving at `t`, with its stop.
     fn close(&self, loc: usize, t: Secs, mut each: impl FnMut(f64, Option<Stop>)) {
         let (inst, seg, p) = (self.inst, self.seg, self.p);
@@ -112,15 +131,7 @@ pub(crate) fn routes(
     limit: usize,
     deadline: Option<Instant>,
 ) -> Option<Vec<Route>> {
-    let cx = Ctx {
-        inst,
-        seg,
-        p,
-        horizon,
-        closer_exits: seg.closer.map(|ev| exits(inst, ev)),
-        deadline,
-        calls: Cell::new(0),
-    };
+    let cx = Ctx::new(inst, seg, p, horizon, deadline);
     let grid = grid(&cx)?;
     let comp = completion(&cx, grid);
     let mut out = Vec::new();
@@ -216,15 +227,7 @@ pub(crate) fn node_bounds(
     horizon: Secs,
     deadline: Option<Instant>,
 ) -> Option<Bounds> {
-    let cx = Ctx {
-        inst,
-        seg,
-        p,
-        horizon,
-        closer_exits: seg.closer.map(|ev| exits(inst, ev)),
-        deadline,
-        calls: Cell::new(0),
-    };
+    let cx = Ctx::new(inst, seg, p, horizon, deadline);
     let grid = grid(&cx)?;
     let (t0, bucket, nb) = grid;
     let comp = completion(&cx, grid);
