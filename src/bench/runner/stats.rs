@@ -52,7 +52,7 @@ pub struct Stats {
 }
 
 /// Mean of the values (NaN when empty).
-fn mean(v: &[f64]) -> f64 {
+pub(super) fn mean(v: &[f64]) -> f64 {
     if v.is_empty() {
         f64::NAN
     } else {
@@ -61,7 +61,7 @@ fn mean(v: &[f64]) -> f64 {
 }
 
 /// Median of the values (NaN when empty).
-fn median(v: &[f64]) -> f64 {
+pub(super) fn median(v: &[f64]) -> f64 {
     if v.is_empty() {
         return f64::NAN;
     }

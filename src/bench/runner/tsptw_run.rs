@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::csv::{field, num};
+use super::stats;
 use super::{BenchError, SolverSpec, run_one};
 use crate::bench::tsptw::peer::{Peer, PeerTour};
 use crate::bench::tsptw::{
@@ -372,15 +373,8 @@ pub fn tsptw_summary_csv(records: &[TsptwRecord]) -> String {
         let n = g.len() as f64;
         let mut gaps: Vec<f64> = g.iter().filter_map(|r| r.gap).map(|x| 100.0 * x).collect();
         gaps.sort_by(f64::total_cmp);
-        let mean = (!gaps.is_empty()).then(|| gaps.iter().sum::<f64>() / gaps.len() as f64);
-        let median = (!gaps.is_empty()).then(|| {
-            let m = gaps.len() / 2;
-            if gaps.len() % 2 == 1 {
-                gaps[m]
-            } else {
-                0.5 * (gaps[m - 1] + gaps[m])
-            }
-        });
+        let mean = (!gaps.is_empty()).then(|| stats::mean(&gaps));
+        let median = (!gaps.is_empty()).then(|| stats::median(&gaps));
         let at_best = g
             .iter()
             .filter(|r| r.gap.is_some_and(|x| x <= 1e-9))
@@ -428,15 +422,8 @@ pub fn tsptw_set_table(records: &[TsptwRecord]) -> String {
         let mut gaps: Vec<f64> = g.iter().filter_map(|r| r.gap).map(|x| 100.0 * x).collect();
         gaps.sort_by(f64::total_cmp);
         let show = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.3}"));
-        let mean = (!gaps.is_empty()).then(|| gaps.iter().sum::<f64>() / gaps.len() as f64);
-        let median = (!gaps.is_empty()).then(|| {
-            let m = gaps.len() / 2;
-            if gaps.len() % 2 == 1 {
-                gaps[m]
-            } else {
-                0.5 * (gaps[m - 1] + gaps[m])
-            }
-        });
+        let mean = (!gaps.is_empty()).then(|| stats::mean(&gaps));
+        let median = (!gaps.is_empty()).then(|| stats::median(&gaps));
         let at_best = gaps.iter().filter(|&&x| x <= 1e-7).count();
         let walls: Vec<f64> = g.iter().filter_map(|r| r.wall_s).collect();
         let wall = (!walls.is_empty()).then(|| walls.iter().sum::<f64>() / walls.len() as f64);

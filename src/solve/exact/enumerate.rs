@@ -107,6 +107,19 @@ impl<'a> Ctx<'a> {
         }
     }
 
+    /// [`Ctx::visit`] of node `j` without and (where its location has a
+    /// charger) with charging: `each(departure, reduced cost)`.
+    fn visits(&self, loc: usize, t: Secs, j: usize, mut each: impl FnMut(Secs, f64)) {
+        for charge in [false, true] {
+            if charge && !self.inst.can_charge(self.seg.nodes[j].1) {
+                continue;
+            }
+            if let Some((g, c)) = self.visit(loc, t, j, charge) {
+                each(g, c);
+            }
+        }
+    }
+
     /// Visiting node `j` from `loc` at `t`: departure and reduced cost.
     fn visit(&self, loc: usize, t: Secs, j: usize, charge: bool) -> Option<(Secs, f64)> {
         let (e, l) = self.seg.nodes[j];
@@ -185,7 +198,7 @@ fn grid(cx: &Ctx) -> Option<(Secs, Secs, usize)> {
 /// j at the start of bucket b, without elementarity: a lower bound for every
 /// departure in that bucket (leaving earlier is never worse).
 fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Vec<Vec<f64>> {
-    let (inst, seg) = (cx.inst, cx.seg);
+    let seg = cx.seg;
     let n = seg.nodes.len();
     let mut comp = vec![vec![f64::INFINITY; nb + 1]; n];
     for b in (0..nb).rev() {
@@ -198,15 +211,10 @@ fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Vec<Vec<f64>> 
                 if seg.nodes[k].0 == seg.nodes[j].0 {
                     continue;
                 }
-                for charge in [false, true] {
-                    if charge && !inst.can_charge(seg.nodes[k].1) {
-                        continue;
-                    }
-                    if let Some((g, c)) = cx.visit(loc, t, k, charge) {
-                        let gb = ((g - t0) / bucket).max(b as Secs + 1) as usize;
-                        best = best.min(c + comp[k][gb.min(nb)]);
-                    }
-                }
+                cx.visits(loc, t, k, |g, c| {
+                    let gb = ((g - t0) / bucket).max(b as Secs + 1) as usize;
+                    best = best.min(c + comp[k][gb.min(nb)]);
+                });
             }
             comp[j][b] = best;
         }
@@ -244,15 +252,10 @@ pub(crate) fn node_bounds(
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
         cx.close(x.loc, x.depart, |rc, _| direct = direct.min(c0 + rc));
         for j in 0..n {
-            for charge in [false, true] {
-                if charge && !inst.can_charge(seg.nodes[j].1) {
-                    continue;
-                }
-                if let Some((g, c)) = cx.visit(x.loc, x.depart, j, charge) {
-                    let b = at(g);
-                    fwd[j][b] = fwd[j][b].min(c0 + c);
-                }
-            }
+            cx.visits(x.loc, x.depart, j, |g, c| {
+                let b = at(g);
+                fwd[j][b] = fwd[j][b].min(c0 + c);
+            });
         }
     }
     for b in 0..nb {
@@ -267,17 +270,12 @@ pub(crate) fn node_bounds(
                 if seg.nodes[k].0 == seg.nodes[j].0 {
                     continue;
                 }
-                for charge in [false, true] {
-                    if charge && !inst.can_charge(seg.nodes[k].1) {
-                        continue;
-                    }
-                    if let Some((g, c)) = cx.visit(loc, t, k, charge) {
-                        let gb = at(g).max(b + 1);
-                        fwd[k][gb] = fwd[k][gb].min(f + c);
-                        let a = &mut arcs[j * n + k];
-                        *a = a.min(f + c + comp[k][gb]);
-                    }
-                }
+                cx.visits(loc, t, k, |g, c| {
+                    let gb = at(g).max(b + 1);
+                    fwd[k][gb] = fwd[k][gb].min(f + c);
+                    let a = &mut arcs[j * n + k];
+                    *a = a.min(f + c + comp[k][gb]);
+                });
             }
         }
     }
