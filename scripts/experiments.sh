@@ -4,8 +4,9 @@
 # "How to run"). `make experiments` runs this.
 #
 # Resumable: run it again after an interruption and each folder whose
-# meta.toml names the same commit goes on where it stopped (--resume);
-# other folders start afresh. Parallel over trips (--threads, default: every
+# meta.toml records the same command and solver code (`code`, which a later
+# commit that changes only docs or the TUI keeps) goes on where it stopped
+# (--resume-if-same); other folders start afresh. Parallel over trips (--threads, default: every
 # core). Split over machines: SHARD=K/N on machine K writes to OUT/K-of-N/;
 # then MERGE=N joins the N parts (copied into OUT/) and fills the tables.
 #
@@ -35,13 +36,12 @@ if [ -z "${EVPLAN:-}" ]; then
     cargo build --release --quiet --bin evplan
     EVPLAN="${CARGO_TARGET_DIR:-target}/release/evplan"
 fi
-commit="$(git rev-parse HEAD 2>/dev/null || echo unknown)"
 
 # The sizes of an experiment (SIZES overrides them all).
 sizes() { echo "${SIZES:-$1}"; }
 
 # run NAME ARGS...: one bench into its folder, resumed when the folder's
-# run is from this commit.
+# run is the same command on the same solver code.
 run() {
     local name="$1"
     shift
@@ -52,9 +52,8 @@ run() {
         extra+=(--shard "$SHARD")
     fi
     mkdir -p "$dir"
-    if [ -f "$dir/meta.toml" ] && [ -f "$dir/runs.journal.csv" ] &&
-        grep -q "^commit = \"$commit\"" "$dir/meta.toml"; then
-        extra+=(--resume)
+    if [ -f "$dir/meta.toml" ] && [ -f "$dir/runs.journal.csv" ]; then
+        extra+=(--resume-if-same)
     fi
     echo "== $name -> $dir ${extra[*]:-}"
     "$EVPLAN" bench "$@" --trips "$TRIPS" --seed 1 ${THREADS:+--threads "$THREADS"} \

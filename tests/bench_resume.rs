@@ -175,3 +175,89 @@ fn tables_are_filled_from_the_result_folders_and_bad_markers_named() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("line 2, field `column`"), "{err}");
 }
+
+/// `meta.toml` with one line changed (the line must be there).
+fn edit_meta(dir: &Path, from: &str, to: &str) {
+    let meta = read(dir, "meta.toml");
+    assert!(meta.contains(from), "{from} in {meta}");
+    std::fs::write(dir.join("meta.toml"), meta.replacen(from, to, 1)).expect("meta.toml");
+}
+
+#[test]
+fn a_resume_goes_on_across_commits_with_the_same_code_and_refuses_other_code() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let whole = tmp.path().join("whole");
+    ok(&evplan(RUN, &["--out", out(&whole)]));
+    let meta = read(&whole, "meta.toml");
+    if meta.contains("commit = \"unknown\"") {
+        // Built outside a git checkout: no code is recorded, nothing to test.
+        return;
+    }
+    let solve = meta
+        .lines()
+        .find(|l| l.starts_with("\"src/solve\" = "))
+        .unwrap_or_else(|| panic!("the code of src/solve in {meta}"))
+        .to_string();
+
+    // An interrupted run made at another commit of the same code goes on,
+    // keeps its commit and lists the one that went on with it.
+    let cut = tmp.path().join("cut");
+    ok(&evplan(RUN, &["--out", out(&cut)]));
+    let journal = read(&cut, "runs.journal.csv");
+    let kept: Vec<&str> = journal.lines().take(3).collect();
+    std::fs::write(cut.join("runs.journal.csv"), kept.join("\n") + "\n").expect("cut");
+    let older = format!("commit = \"{}\"", "a".repeat(40));
+    let commit_line = meta
+        .lines()
+        .find(|l| l.starts_with("commit = "))
+        .expect("a commit line")
+        .to_string();
+    edit_meta(&cut, &commit_line, &older);
+    ok(&evplan(RUN, &["--out", out(&cut), "--resume"]));
+    assert_eq!(read(&cut, "runs.csv"), read(&whole, "runs.csv"));
+    let after = read(&cut, "meta.toml");
+    assert!(after.contains(&older), "{after}");
+    assert!(after.contains("resumed = ["), "{after}");
+
+    // Made from other solver code: refused naming the field and the path;
+    // with --resume-if-same it starts afresh and gives the whole run.
+    let other = tmp.path().join("other");
+    ok(&evplan(RUN, &["--out", out(&other)]));
+    edit_meta(
+        &other,
+        &solve,
+        "\"src/solve\" = \"0000000000000000000000000000000000000000\"",
+    );
+    let o = evplan(RUN, &["--out", out(&other), "--resume"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("meta.toml") && err.contains("`code`") && err.contains("src/solve"),
+        "{err}"
+    );
+    let o = evplan(RUN, &["--out", out(&other), "--resume-if-same"]);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("starting afresh"));
+    assert_eq!(read(&other, "runs.csv"), read(&whole, "runs.csv"));
+    assert!(read(&other, "meta.toml").contains(&solve));
+
+    // The tables note a folder made from other code.
+    edit_meta(
+        &other,
+        &solve,
+        "\"src/solve\" = \"0000000000000000000000000000000000000000\"",
+    );
+    let doc = tmp.path().join("doc.md");
+    std::fs::write(
+        &doc,
+        "<!-- table other mean_quality_lb -->\n<!-- /table -->\n",
+    )
+    .expect("doc");
+    let o = evplan(&["bench", "--fill-tables", out(&doc)], &[]);
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("made from other code") && err.contains("src/solve"),
+        "{err}"
+    );
+}

@@ -96,10 +96,15 @@ pub struct BenchArgs {
     /// e.g. `--shard 2/4`; join the parts' folders with --merge.
     #[arg(long)]
     pub shard: Option<runner::Shard>,
-    /// Go on with the unfinished run in --out (same command, same code), skipping its
+    /// Go on with the unfinished run in --out (same command, same solver code — see
+    /// meta.toml's `code` — possibly a later commit), skipping its
     /// finished trips; without it an earlier run in --out is replaced.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "resume_if_same")]
     pub resume: bool,
+    /// Like --resume when --out holds a run of the same command and code, else start
+    /// afresh (saying why); what `make experiments` uses.
+    #[arg(long)]
+    pub resume_if_same: bool,
     /// Join these shard folders (comma-separated) into --out instead of running.
     #[arg(long, value_delimiter = ',')]
     pub merge: Vec<PathBuf>,

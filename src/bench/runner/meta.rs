@@ -7,7 +7,15 @@
 //! files differed from it then. `make experiments` builds before it runs,
 //! so the two describe the code that ran. Without git the commit is
 //! `unknown`.
+//!
+//! `code` is what decides a result: the git object of each of
+//! [`CODE_PATHS`] (the solvers, the evaluator, the instance, the travel and
+//! charging models, the trip model and the generator). A run may be resumed
+//! or merged across commits whose `code` is the same (a later commit that
+//! only changed docs or the TUI), and `evplan bench --fill-tables` says
+//! which result folders were made from other code than the checkout's.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::Command;
 
@@ -15,6 +23,24 @@ use serde::{Deserialize, Serialize};
 
 /// The file name.
 pub const META_FILE: &str = "meta.toml";
+
+/// The source paths whose contents decide a run's results.
+pub const CODE_PATHS: &[&str] = &[
+    "src/solve",
+    "src/solve.rs",
+    "src/eval",
+    "src/eval.rs",
+    "src/instance",
+    "src/instance.rs",
+    "src/charge",
+    "src/charge.rs",
+    "src/travel",
+    "src/travel.rs",
+    "src/model",
+    "src/model.rs",
+    "src/bench/generate",
+    "src/bench/generate.rs",
+];
 
 /// What a result folder came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -36,6 +62,13 @@ pub struct Meta {
     /// The part of the trips this folder ran (`K/N`), when not all.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<String>,
+    /// The git object of each of [`CODE_PATHS`] at `commit` (empty without
+    /// git; `dirty` says whether the files differed from them).
+    #[serde(default)]
+    pub code: BTreeMap<String, String>,
+    /// The commits that went on with this run (`--resume`), with the date.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub resumed: Vec<String>,
 }
 
 /// The machine a run was made on.
@@ -54,6 +87,8 @@ impl Meta {
     pub fn now(config: String) -> Meta {
         let (commit, dirty) = commit();
         Meta {
+            code: code(&commit),
+            resumed: Vec::new(),
             commit,
             dirty,
             date: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
@@ -63,6 +98,22 @@ impl Meta {
             config,
             shard: None,
         }
+    }
+
+    /// The paths whose code differs between two runs (none when both have
+    /// the same code; every path when either has no record of it).
+    pub fn code_differs(&self, other: &Meta) -> Vec<String> {
+        if self.code.is_empty() || other.code.is_empty() {
+            return CODE_PATHS.iter().map(|p| p.to_string()).collect();
+        }
+        let mut paths: Vec<&String> = self.code.keys().chain(other.code.keys()).collect();
+        paths.sort();
+        paths.dedup();
+        paths
+            .into_iter()
+            .filter(|p| self.code.get(*p) != other.code.get(*p))
+            .cloned()
+            .collect()
     }
 
     /// Reads a folder's `meta.toml` (`None` when there is none).
@@ -106,19 +157,36 @@ impl Machine {
     }
 }
 
+/// The output of `git` in the source checkout, when it succeeds.
+fn git(args: &[&str]) -> Option<String> {
+    Command::new("git")
+        .arg("-C")
+        .arg(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+}
+
+/// The git object of each of [`CODE_PATHS`] that exists at `commit`.
+fn code(commit: &str) -> BTreeMap<String, String> {
+    if commit == "unknown" {
+        return BTreeMap::new();
+    }
+    CODE_PATHS
+        .iter()
+        .filter_map(|p| {
+            Some((
+                p.to_string(),
+                git(&["rev-parse", &format!("{commit}:{p}")])?,
+            ))
+        })
+        .collect()
+}
+
 /// The commit of the source checkout and whether it was dirty.
 fn commit() -> (String, bool) {
-    let dir = env!("CARGO_MANIFEST_DIR");
-    let git = |args: &[&str]| {
-        Command::new("git")
-            .arg("-C")
-            .arg(dir)
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
     match git(&["rev-parse", "HEAD"]) {
         Some(sha) if !sha.is_empty() => {
             let dirty = git(&["status", "--porcelain", "--untracked-files=no"])

@@ -116,8 +116,16 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(Meta, Outcome), MergeError> {
             if m.config != meta.config {
                 return Err(differs("config", &m.config, &meta.config));
             }
-            if m.commit != meta.commit {
-                return Err(differs("commit", &m.commit, &meta.commit));
+            let code = m.code_differs(&meta);
+            if !code.is_empty() {
+                return Err(MergeError::Mismatch {
+                    path: dir.join("meta.toml"),
+                    why: format!(
+                        "field `code`: made from other code than {} ({} differ)",
+                        p.display(),
+                        code.join(", ")
+                    ),
+                });
             }
         }
         if let Some(s) = &meta.shard {

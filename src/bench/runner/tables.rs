@@ -61,10 +61,20 @@ struct Marker {
     solvers: Option<Vec<String>>,
 }
 
+/// A markdown file with its tables filled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Filled {
+    /// The new text.
+    pub text: String,
+    /// The result folders the tables were filled from, each once, in order.
+    pub folders: Vec<PathBuf>,
+}
+
 /// The text of `doc` (the file at `path`) with every table filled.
-pub fn fill(path: &Path, doc: &str) -> Result<String, TableError> {
+pub fn fill(path: &Path, doc: &str) -> Result<Filled, TableError> {
     let base = path.parent().unwrap_or(Path::new("."));
     let mut out = String::new();
+    let mut folders: Vec<PathBuf> = Vec::new();
     let mut lines = doc.lines().enumerate();
     while let Some((i, line)) = lines.next() {
         out.push_str(line);
@@ -87,17 +97,19 @@ pub fn fill(path: &Path, doc: &str) -> Result<String, TableError> {
         if !closed {
             return Err(bad("(end)", "no `<!-- /table -->` line after it".into()));
         }
-        out.push_str(
-            &table(&base.join(&marker.dir), &marker).map_err(|e| match e {
-                TableError::Runs(JournalError::Io { path: p, source }) => {
-                    bad("folder", format!("{}: {source}", p.display()))
-                }
-                other => other,
-            })?,
-        );
+        let dir = base.join(&marker.dir);
+        if !folders.contains(&dir) {
+            folders.push(dir.clone());
+        }
+        out.push_str(&table(&dir, &marker).map_err(|e| match e {
+            TableError::Runs(JournalError::Io { path: p, source }) => {
+                bad("folder", format!("{}: {source}", p.display()))
+            }
+            other => other,
+        })?);
         out.push_str("<!-- /table -->\n");
     }
-    Ok(out)
+    Ok(Filled { text: out, folders })
 }
 
 /// Parses `DIR COLUMN [mean_from=N] [solvers=a|b]`.

@@ -32,7 +32,7 @@ pub(super) fn bench_generated(args: &BenchArgs, solvers: Vec<SolverSpec>, stop: 
     };
     let mut meta = Meta::now(runner::config_words(&config));
     meta.shard = config.shard.map(|s| s.to_string());
-    let earlier = match start(&args.out, &meta, args.resume) {
+    let earlier = match start(&args.out, &meta, args.resume, args.resume_if_same) {
         Ok(o) => o,
         Err(e) => {
             eprintln!("error: {e}");
@@ -77,52 +77,85 @@ pub(super) fn bench_generated(args: &BenchArgs, solvers: Vec<SolverSpec>, stop: 
 }
 
 /// Prepares the output folder: with `resume`, checks that its run is the
-/// same command on the same code and returns what it has done; without,
-/// removes an earlier run's journals. Writes `meta.toml`.
-fn start(dir: &Path, meta: &Meta, resume: bool) -> Result<Outcome, String> {
-    let earlier = Meta::read(dir)?;
-    let outcome = if resume {
-        let Some(old) = earlier else {
-            return Err(format!(
-                "--resume: {} holds no run to go on with (no meta.toml)",
-                dir.display()
-            ));
-        };
-        let path = dir.join("meta.toml");
-        for (what, was, now) in [
-            ("config", &old.config, &meta.config),
-            ("commit", &old.commit, &meta.commit),
-            (
-                "shard",
-                &old.shard.clone().unwrap_or_default(),
-                &meta.shard.clone().unwrap_or_default(),
-            ),
-        ] {
-            if was != now {
+/// same command on the same code (the same [`Meta::code`], possibly at a
+/// later commit) and returns what it has done, keeping its `meta.toml` with
+/// the commit added to `resumed`; with `resume_if_same` the same, but a
+/// folder that does not qualify starts afresh; else removes an earlier
+/// run's journals and writes `meta.toml`.
+fn start(dir: &Path, meta: &Meta, resume: bool, resume_if_same: bool) -> Result<Outcome, String> {
+    if resume || resume_if_same {
+        match same_run(dir, meta) {
+            Ok(mut old) => {
+                if meta.dirty || old.dirty {
+                    eprintln!(
+                        "warning: the code has uncommitted changes; a resumed run may mix two versions"
+                    );
+                }
+                let done = runner::resume(dir).map_err(|e| e.to_string())?;
+                old.resumed.push(format!("{} {}", meta.date, meta.commit));
+                old.dirty |= meta.dirty;
+                old.write(dir)?;
+                return Ok(done);
+            }
+            Err(why) if resume => {
                 return Err(format!(
-                    "--resume: {}, field `{what}`: the run there was `{was}`, this one is `{now}`; \
-                     run without --resume to start afresh",
-                    path.display()
+                    "--resume: {why}; run without --resume to start afresh"
                 ));
             }
+            Err(why) => eprintln!("note: starting afresh: {why}"),
         }
-        if meta.dirty || old.dirty {
-            eprintln!(
-                "warning: the code has uncommitted changes; a resumed run may mix two versions"
-            );
+    }
+    for name in [RUNS_JOURNAL, TRACES_JOURNAL] {
+        let p = dir.join(name);
+        if p.exists() {
+            std::fs::remove_file(&p).map_err(|e| format!("{}: {e}", p.display()))?;
         }
-        runner::resume(dir).map_err(|e| e.to_string())?
-    } else {
-        for name in [RUNS_JOURNAL, TRACES_JOURNAL] {
-            let p = dir.join(name);
-            if p.exists() {
-                std::fs::remove_file(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-            }
-        }
-        Outcome::default()
-    };
+    }
     meta.write(dir)?;
-    Ok(outcome)
+    Ok(Outcome::default())
+}
+
+/// The description of the run in `dir` when it is the run `meta` describes
+/// (same configuration, shard and code), else why not.
+fn same_run(dir: &Path, meta: &Meta) -> Result<Meta, String> {
+    let Some(old) = Meta::read(dir)? else {
+        return Err(format!(
+            "{} holds no run to go on with (no meta.toml)",
+            dir.display()
+        ));
+    };
+    let path = dir.join("meta.toml");
+    if old.code.is_empty() {
+        return Err(format!(
+            "{}, field `code`: missing (made before meta.toml recorded the code)",
+            path.display()
+        ));
+    }
+    let differs = old.code_differs(meta);
+    if !differs.is_empty() {
+        return Err(format!(
+            "{}, field `code`: the run there was made from other code (commit {}; {} differ)",
+            path.display(),
+            old.commit,
+            differs.join(", ")
+        ));
+    }
+    for (what, was, now) in [
+        ("config", &old.config, &meta.config),
+        (
+            "shard",
+            &old.shard.clone().unwrap_or_default(),
+            &meta.shard.clone().unwrap_or_default(),
+        ),
+    ] {
+        if was != now {
+            return Err(format!(
+                "{}, field `{what}`: the run there was `{was}`, this one is `{now}`",
+                path.display()
+            ));
+        }
+    }
+    Ok(old)
 }
 
 /// `evplan bench --merge A,B,... --out D`.
@@ -274,21 +307,48 @@ pub(super) fn fill_tables(doc: &Path) -> i32 {
             return EXIT_BAD_INPUT;
         }
     };
-    match tables::fill(doc, &text) {
-        Ok(filled) if filled == text => {
-            eprintln!("{}: the tables are up to date", doc.display());
-            EXIT_OK
-        }
-        Ok(filled) => {
-            if write(doc.to_path_buf(), &filled) {
-                EXIT_OK
-            } else {
-                EXIT_FAILED
-            }
-        }
+    let filled = match tables::fill(doc, &text) {
+        Ok(f) => f,
         Err(e) => {
             eprintln!("error: {e}");
-            EXIT_BAD_INPUT
+            return EXIT_BAD_INPUT;
+        }
+    };
+    note_other_code(&filled.folders);
+    if filled.text == text {
+        eprintln!("{}: the tables are up to date", doc.display());
+        EXIT_OK
+    } else if write(doc.to_path_buf(), &filled.text) {
+        EXIT_OK
+    } else {
+        EXIT_FAILED
+    }
+}
+
+/// Says which result folders were made from other code than this build's
+/// (their numbers may not describe it) or record no code.
+fn note_other_code(folders: &[std::path::PathBuf]) {
+    let now = Meta::now(String::new());
+    for dir in folders {
+        match Meta::read(dir) {
+            Ok(Some(m)) if m.code.is_empty() => eprintln!(
+                "note: {} records no code (commit {}, before meta.toml had `code`)",
+                dir.display(),
+                m.commit
+            ),
+            Ok(Some(m)) => {
+                let differs = m.code_differs(&now);
+                if !differs.is_empty() {
+                    eprintln!(
+                        "note: {} was made from other code (commit {}; {} differ)",
+                        dir.display(),
+                        m.commit,
+                        differs.join(", ")
+                    );
+                }
+            }
+            Ok(None) => eprintln!("note: {} has no meta.toml (code unknown)", dir.display()),
+            Err(e) => eprintln!("note: {e}"),
         }
     }
 }
