@@ -175,6 +175,7 @@ fn speed(o: &Opts) {
                     time_limit: Some(Duration::from_secs_f64(o.time)),
                     max_stale: None,
                     early: None,
+                    cpu_time: false,
                 };
                 let (sol, s) = run(name, &inst, stop, seed);
                 check(&trip, &inst, &sol, &format!("{name} N={n} seed={seed}"));

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Runs PyVRP on one TSPTW instance (LKH-3 `.tsptw` format) and prints its tour.
 
-Usage: pyvrp-tsptw.py INSTANCE.tsptw SECONDS [SEED]
+Usage: pyvrp-tsptw.py [--cpu] INSTANCE.tsptw SECONDS [SEED]
 
 The instance is one vehicle that starts and ends at the depot (node 1) within the
 depot's window, every customer a required client with its window, distance =
 duration = the matrix entry. PyVRP stops after SECONDS of wall time
-(`MaxRuntime`). Output, one item a line:
+(`MaxRuntime`), or with --cpu after SECONDS of this thread's CPU time (PyVRP
+solves in the calling thread). Output, one item a line:
 
     solver pyvrp <version>
     feasible yes|no
@@ -18,6 +19,7 @@ printed here is PyVRP's own number, only for the record).
 """
 
 import sys
+import time
 from importlib.metadata import version
 
 import numpy as np
@@ -65,11 +67,25 @@ def read_tsptw(path):
     return matrix, windows
 
 
+class MaxThreadCpu:
+    """Stops after SECONDS of the calling thread's CPU time."""
+
+    def __init__(self, seconds):
+        self.end = time.thread_time() + seconds
+
+    def __call__(self, best_cost):
+        return time.thread_time() >= self.end
+
+
 def main():
-    if len(sys.argv) not in (3, 4):
+    args = sys.argv[1:]
+    cpu = bool(args) and args[0] == "--cpu"
+    if cpu:
+        args = args[1:]
+    if len(args) not in (2, 3):
         raise SystemExit(__doc__)
-    path, seconds = sys.argv[1], float(sys.argv[2])
-    seed = int(sys.argv[3]) if len(sys.argv) == 4 else 1
+    path, seconds = args[0], float(args[1])
+    seed = int(args[2]) if len(args) == 3 else 1
     matrix, windows = read_tsptw(path)
     n = len(windows)
     (d_early, d_late) = windows[0]
@@ -87,7 +103,8 @@ def main():
         duration_matrices=[matrix],
     )
     assert data.num_locations == n
-    result = solve(data, stop=MaxRuntime(seconds), seed=seed, display=False)
+    stop = MaxThreadCpu(seconds) if cpu else MaxRuntime(seconds)
+    result = solve(data, stop=stop, seed=seed, display=False)
     best = result.best
     routes = best.routes()
     clients = data.clients()

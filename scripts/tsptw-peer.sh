@@ -6,6 +6,8 @@
 # Usage: scripts/tsptw-peer.sh SECONDS OUT [SOLVERS] [BIN]
 #   SOLVERS: evplan solvers, comma-separated (default auto)
 #   BIN: the evplan binary (default target/release/evplan)
+# CPU=1: SECONDS of CPU time of the solving thread for both (`--cpu-time`),
+#   for a fair comparison on a busy machine.
 # Needs PyVRP in .tools/pyvrp (python3 -m venv .tools/pyvrp && .tools/pyvrp/bin/pip install pyvrp==0.14.1)
 # or $EVPLAN_PYVRP_PYTHON; without it only evplan runs.
 set -euo pipefail
@@ -21,7 +23,8 @@ run() {
     local group=$1; shift
     echo "== $group $(date -u +%FT%TZ) load: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$log"
     /usr/bin/time -v nice -n 10 "$bin" bench --tsptw "$dir" --solvers "$solvers" \
-        --time-limit "$secs" --threads 1 --no-charts --quiet --out "$out/$group" "$@" \
+        --time-limit "$secs" ${CPU:+--cpu-time} --threads 1 --no-charts --quiet \
+        --out "$out/$group" "$@" \
         > "$out/$group/table.txt" 2> "$out/$group/stderr.txt" || true
     grep -E "User time|Elapsed" "$out/$group/stderr.txt" | tee -a "$log"
     sed -n '/^set /,$p' "$out/$group/table.txt" | tee -a "$log"

@@ -52,6 +52,11 @@ pub struct BenchArgs {
     /// overrides this.
     #[arg(long)]
     pub early_stop: bool,
+    /// Count --time-limit in CPU seconds of the solving thread, not wall seconds, for
+    /// benchmarks on a busy machine (with --tsptw the PyVRP peer is stopped on CPU time
+    /// too); the MIP and `exact` keep wall-time deadlines inside.
+    #[arg(long)]
+    pub cpu_time: bool,
     /// Base seed of the trips and solvers.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -181,6 +186,7 @@ fn stop_rule(args: &BenchArgs) -> Result<StopRule, String> {
         time_limit: time,
         max_stale: None,
         early: args.early_stop.then(Patience::default),
+        cpu_time: args.cpu_time,
     })
 }
 

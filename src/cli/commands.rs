@@ -118,6 +118,7 @@ pub fn stop_rule(
         time_limit: time_limit.map(Duration::from_secs_f64),
         max_stale: None,
         early: (!no_early_stop).then(Patience::default),
+        cpu_time: false,
     }
 }
 

@@ -26,6 +26,11 @@ pub struct StopRule {
     pub max_stale: Option<u64>,
     /// Stop early when the search has stalled (`None`: run the whole budget).
     pub early: Option<Patience>,
+    /// Count `time_limit` (and every time of the run) in CPU seconds of the
+    /// solving thread instead of wall seconds: benchmarks on a shared
+    /// machine (`evplan bench --cpu-time`). The phases on HiGHS (the MIP,
+    /// `exact`) keep wall-time deadlines inside.
+    pub cpu_time: bool,
 }
 
 /// The "stalled" rule of an early stop (docs/heuristics.md, "Stopping
@@ -156,6 +161,8 @@ pub struct Context<'a> {
     /// Set from outside to stop the solver soon.
     pub cancel: Arc<AtomicBool>,
     started: Instant,
+    /// The solving thread's CPU seconds when the context was made.
+    started_cpu: f64,
     /// Seconds into the run of the last new best (for [`Patience`]).
     best_at_s: Cell<Option<f64>>,
     /// Where this context starts within a longer run (a hybrid's phase):
@@ -173,6 +180,7 @@ impl<'a> Context<'a> {
             progress,
             cancel: Arc::new(AtomicBool::new(false)),
             started: Instant::now(),
+            started_cpu: thread_cpu_s(),
             best_at_s: Cell::new(None),
             origin: (0.0, 0, 0.0),
         }
@@ -193,16 +201,26 @@ impl<'a> Context<'a> {
         self
     }
 
-    /// Seconds since the context was made.
-    pub fn elapsed_s(&self) -> f64 {
-        self.started.elapsed().as_secs_f64()
+    /// Time since the context was made: wall time, or the thread's CPU
+    /// time with [`StopRule::cpu_time`].
+    pub fn elapsed(&self) -> Duration {
+        if self.stop.cpu_time {
+            Duration::from_secs_f64((thread_cpu_s() - self.started_cpu).max(0.0))
+        } else {
+            self.started.elapsed()
+        }
     }
 
-    /// Wall time left, if there is a time limit.
+    /// Seconds since the context was made (see [`Context::elapsed`]).
+    pub fn elapsed_s(&self) -> f64 {
+        self.elapsed().as_secs_f64()
+    }
+
+    /// Time left, if there is a time limit (on the clock of [`Context::elapsed`]).
     pub fn time_left(&self) -> Option<Duration> {
         self.stop
             .time_limit
-            .map(|l| l.saturating_sub(self.started.elapsed()))
+            .map(|l| l.saturating_sub(self.elapsed()))
     }
 
     /// True when cancelled.
@@ -221,10 +239,7 @@ impl<'a> Context<'a> {
         self.cancelled()
             || self.stop.max_iterations.is_some_and(|m| iteration >= m)
             || self.stop.max_stale.is_some_and(|m| stale >= m)
-            || self
-                .stop
-                .time_limit
-                .is_some_and(|l| self.started.elapsed() >= l)
+            || self.stop.time_limit.is_some_and(|l| self.elapsed() >= l)
             || self.stalled(iteration, stale)
     }
 
@@ -258,15 +273,46 @@ impl<'a> Context<'a> {
             e = e.max(stale as f64 / m.max(1) as f64);
         }
         if let Some(l) = self.stop.time_limit {
-            e = e.max(self.started.elapsed().as_secs_f64() / l.as_secs_f64().max(1e-9));
+            e = e.max(self.elapsed_s() / l.as_secs_f64().max(1e-9));
         }
         e.clamp(0.0, 1.0)
     }
 }
 
+/// CPU seconds the calling thread has used (0 where the clock is missing).
+pub fn thread_cpu_s() -> f64 {
+    cpu_time::ThreadTime::try_now().map_or(0.0, |t| t.as_duration().as_secs_f64())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cpu_time_limit_ignores_time_spent_waiting() {
+        let p = NoProgress;
+        let limit = Duration::from_millis(30);
+        let cpu = Context::new(
+            StopRule {
+                time_limit: Some(limit),
+                cpu_time: true,
+                ..Default::default()
+            },
+            1,
+            &p,
+        );
+        let wall = Context::new(StopRule::time(limit), 1, &p);
+        // Sleeping uses no CPU: the wall clock runs out, the CPU clock not.
+        std::thread::sleep(Duration::from_millis(120));
+        assert!(wall.should_stop(0, 0));
+        assert!(!cpu.should_stop(0, 0), "{:?}", cpu.elapsed());
+        // Working does: the CPU clock runs out too.
+        let mut x = 0u64;
+        while !cpu.should_stop(0, 0) {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1);
+        }
+        assert!(cpu.elapsed() >= limit && x != 1);
+    }
 
     #[test]
     fn rules_compose() {

@@ -120,6 +120,7 @@ pub struct Hybrid {
 struct Budget {
     time: Option<Duration>,
     iterations: Option<u64>,
+    cpu_time: bool,
 }
 
 impl Budget {
@@ -128,10 +129,12 @@ impl Budget {
             (None, None) => Budget {
                 time: Some(DEFAULT_BUDGET),
                 iterations: None,
+                cpu_time: stop.cpu_time,
             },
             (t, i) => Budget {
                 time: t,
                 iterations: i,
+                cpu_time: stop.cpu_time,
             },
         }
     }
@@ -145,6 +148,7 @@ impl Budget {
             time_limit: self.time.map(|t| t.mul_f64(share.clamp(0.0, 1.0))),
             max_stale: stale,
             early: None,
+            cpu_time: self.cpu_time,
         }
     }
 }
@@ -372,6 +376,7 @@ fn scaled(stop: &StopRule, share: f64) -> StopRule {
         time_limit: stop.time_limit.map(|t| t.mul_f64(share)),
         max_stale: stop.max_stale,
         early: None,
+        cpu_time: stop.cpu_time,
     }
 }
 

@@ -212,13 +212,15 @@ fn run_instance(
             solver: peer.label.clone(),
             ..base(&config.solvers[0])
         };
-        records.push(match peer.run(file, limit.as_secs_f64(), config.seed) {
-            Ok(tour) => score_peer(&trip, &inst, &tsptw, &tour, config, record),
-            Err(e) => TsptwRecord {
-                error: Some(e),
-                ..record
+        records.push(
+            match peer.run(file, limit.as_secs_f64(), config.seed, config.stop.cpu_time) {
+                Ok(tour) => score_peer(&trip, &inst, &tsptw, &tour, config, record),
+                Err(e) => TsptwRecord {
+                    error: Some(e),
+                    ..record
+                },
             },
-        });
+        );
     }
     records
 }

@@ -73,11 +73,13 @@ impl Peer {
         })
     }
 
-    /// Runs the peer on one instance for `seconds` with `seed`.
-    pub fn run(&self, file: &Path, seconds: f64, seed: u64) -> Result<PeerTour, String> {
+    /// Runs the peer on one instance for `seconds` (of CPU time with `cpu`,
+    /// else of wall time) with `seed`.
+    pub fn run(&self, file: &Path, seconds: f64, seed: u64, cpu: bool) -> Result<PeerTour, String> {
         let started = Instant::now();
         let out = Command::new(&self.python)
             .arg(&self.script)
+            .args(cpu.then_some("--cpu"))
             .arg(file)
             .arg(format!("{seconds}"))
             .arg(seed.to_string())
