@@ -169,6 +169,32 @@ fn tables_are_filled_from_the_result_folders_and_bad_markers_named() {
     ok(&evplan(&["bench", "--fill-tables", out(&doc)], &[]));
     assert_eq!(read(tmp.path(), "doc.md"), text);
 
+    // The paper's cells, as written, in a last row; their count must match.
+    std::fs::write(
+        &doc,
+        "<!-- table res/run mean_quality_lb mean_from=6 mean_only solvers=tabu|bfd paper=≈_99|– -->\n<!-- /table -->\n",
+    )
+    .expect("doc");
+    ok(&evplan(&["bench", "--fill-tables", out(&doc)], &[]));
+    let text = read(tmp.path(), "doc.md");
+    assert!(
+        text.contains("| N | tabu | bfd |\n|---|---|---|\n| mean N ≥ 6 |"),
+        "{text}"
+    );
+    assert!(
+        text.contains("| the paper | ≈ 99 | – |\n<!-- /table -->"),
+        "{text}"
+    );
+    std::fs::write(
+        &doc,
+        "<!-- table res/run mean_quality_lb paper=99 -->\n<!-- /table -->\n",
+    )
+    .expect("doc");
+    let o = evplan(&["bench", "--fill-tables", out(&doc)], &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("line 1, field `paper`"), "{err}");
+
     std::fs::write(&doc, "x\n<!-- table res/run mean_q -->\n<!-- /table -->\n").expect("doc");
     let o = evplan(&["bench", "--fill-tables", out(&doc)], &[]);
     assert_eq!(o.status.code(), Some(2));

@@ -12,7 +12,11 @@
 //! The folder is relative to the markdown file and holds the `runs.csv` of
 //! a finished run; the column is one of [`COLUMNS`]; `mean_from=N` adds a
 //! row with the mean over the sizes ≥ N; `solvers=a|b|c` picks and orders
-//! the columns (labels as in `runs.csv`; default: all, in their order).
+//! the columns (labels as in `runs.csv`; default: all, in their order);
+//! `mean_only` leaves out the rows per size (with `mean_from`);
+//! `paper=x|y|z` adds a last row "the paper" with these cells, one per
+//! column, as written (the published numbers beside ours; `_` for a
+//! space).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -59,6 +63,8 @@ struct Marker {
     column: &'static str,
     mean_from: Option<usize>,
     solvers: Option<Vec<String>>,
+    paper: Option<Vec<String>>,
+    mean_only: bool,
 }
 
 /// A markdown file with its tables filled.
@@ -112,7 +118,7 @@ pub fn fill(path: &Path, doc: &str) -> Result<Filled, TableError> {
     Ok(Filled { text: out, folders })
 }
 
-/// Parses `DIR COLUMN [mean_from=N] [solvers=a|b]`.
+/// Parses `DIR COLUMN [mean_from=N] [mean_only] [solvers=a|b] [paper=x|y]`.
 fn parse(spec: &str) -> Result<Marker, (&'static str, String)> {
     let mut words = spec.split_whitespace();
     let dir = words
@@ -129,8 +135,14 @@ fn parse(spec: &str) -> Result<Marker, (&'static str, String)> {
         column,
         mean_from: None,
         solvers: None,
+        paper: None,
+        mean_only: false,
     };
     for w in words {
+        if w == "mean_only" {
+            marker.mean_only = true;
+            continue;
+        }
         match w.split_once('=') {
             Some(("mean_from", n)) => {
                 marker.mean_from = Some(
@@ -141,12 +153,30 @@ fn parse(spec: &str) -> Result<Marker, (&'static str, String)> {
             Some(("solvers", list)) => {
                 marker.solvers = Some(list.split('|').map(str::to_string).collect());
             }
+            Some(("paper", list)) => {
+                marker.paper = Some(list.split('|').map(|c| c.replace('_', " ")).collect());
+            }
             _ => {
                 return Err((
                     "option",
-                    format!("`{w}`: expected mean_from=N or solvers=a|b"),
+                    format!("`{w}`: expected mean_from=N, solvers=a|b, paper=x|y or mean_only"),
                 ));
             }
+        }
+    }
+    if marker.mean_only && marker.mean_from.is_none() {
+        return Err(("mean_only", "needs mean_from=N".into()));
+    }
+    if let Some(paper) = &marker.paper {
+        let columns = marker.solvers.as_ref().map_or(0, Vec::len);
+        if paper.len() != columns {
+            return Err((
+                "paper",
+                format!(
+                    "{} cells for {columns} columns (name the columns with solvers=a|b)",
+                    paper.len()
+                ),
+            ));
         }
     }
     Ok(marker)
@@ -205,7 +235,7 @@ fn table(dir: &Path, m: &Marker) -> Result<String, TableError> {
     let mut out = format!("| N | {} |\n|---|", solvers.join(" | "));
     out.push_str(&"---|".repeat(solvers.len()));
     out.push('\n');
-    for &n in &sizes {
+    for &n in sizes.iter().filter(|_| !m.mean_only) {
         let cells: Vec<String> = solvers
             .iter()
             .map(|s| shown(m.column, cell(n, s)))
@@ -228,6 +258,9 @@ fn table(dir: &Path, m: &Marker) -> Result<String, TableError> {
             })
             .collect();
         let _ = writeln!(out, "| mean N ≥ {from} | {} |", cells.join(" | "));
+    }
+    if let Some(paper) = &m.paper {
+        let _ = writeln!(out, "| the paper | {} |", paper.join(" | "));
     }
     Ok(out)
 }
