@@ -109,8 +109,10 @@ fn minute_cost(inst: &Instance, route: &[Stop]) -> f64 {
 }
 
 /// Takes out a random flexible stop and up to `most − 1` of its neighbours
-/// and puts each back at its cheapest place under `lambda`; the events
-/// moved and the stops next to their new places.
+/// and puts each back at its cheapest place under `lambda` among the places
+/// next to its granular neighbours and its old place (PyVRP's greedy
+/// repair: O(k) places, not O(n)); the events moved and the stops next to
+/// their new places.
 fn perturb<R: Rng>(
     s: &mut Sums,
     neigh: &[Vec<u32>],
@@ -119,13 +121,7 @@ fn perturb<R: Rng>(
     rng: &mut R,
 ) -> Vec<u32> {
     let inst = s.inst();
-    let movable: Vec<u32> = s
-        .route()
-        .iter()
-        .map(|st| st.ev)
-        .filter(|&e| !neigh[e as usize].is_empty())
-        .collect();
-    let Some(&seed) = movable.choose(rng) else {
+    let Some(seed) = pick_movable(s.route(), neigh, rng) else {
         return Vec::new();
     };
     let count = rng.random_range(1..=most.max(1));
@@ -134,14 +130,25 @@ fn perturb<R: Rng>(
         .take(count)
         .collect();
     out.shuffle(rng);
-    let mut taken: Vec<Stop> = Vec::with_capacity(out.len());
+    let mut taken: Vec<(Stop, usize)> = Vec::with_capacity(out.len());
     for &e in &out {
         let p = s.pos(e as usize);
         if p < s.len() {
-            taken.push(s.remove(p));
+            taken.push((s.remove(p), p));
         }
     }
-    for old in taken {
+    let mut places: Vec<usize> = Vec::new();
+    for (old, was) in taken {
+        places.clear();
+        places.push(was.min(s.len()));
+        for &nb in &neigh[old.ev as usize] {
+            let q = s.pos(nb as usize);
+            if q < s.len() {
+                places.extend([q, q + 1]);
+            }
+        }
+        places.sort_unstable();
+        places.dedup();
         let mut best: Option<(f64, usize, Stop, Summary)> = None;
         // Where f grows with the km only (`km_weight`), a place costs at
         // least f without the time warp plus the km it adds.
@@ -156,7 +163,7 @@ fn perturb<R: Rng>(
             };
             let node = Summary::stop(inst, &stop, 0.0);
             let bound = km_w.filter(|_| node.charges == 0);
-            for p in 0..=s.len() {
+            for &p in &places {
                 if let (Some(w), Some(b)) = (bound, &best) {
                     let (a, z) = (s.loc(p as isize - 1), s.loc(p as isize));
                     let m = &inst.matrix;
@@ -188,6 +195,26 @@ fn perturb<R: Rng>(
         }
     }
     moved
+}
+
+/// A random stop of a flexible event (one with neighbours): a few random
+/// draws, then a scan (skeleton-only routes give `None`).
+fn pick_movable<R: Rng>(route: &[Stop], neigh: &[Vec<u32>], rng: &mut R) -> Option<u32> {
+    if route.is_empty() {
+        return None;
+    }
+    for _ in 0..16 {
+        let e = route[rng.random_range(0..route.len())].ev;
+        if !neigh[e as usize].is_empty() {
+            return Some(e);
+        }
+    }
+    let movable: Vec<u32> = route
+        .iter()
+        .map(|st| st.ev)
+        .filter(|&e| !neigh[e as usize].is_empty())
+        .collect();
+    movable.choose(rng).copied()
 }
 
 impl Ils {
