@@ -147,6 +147,13 @@ fn perturb<R: Rng>(
                 places.extend([q, q + 1]);
             }
         }
+        // Beside the skeleton (fixed events, day separators): the places
+        // that move a stop to another day or across a fixed event.
+        for (q, st) in s.route().iter().enumerate() {
+            if neigh[st.ev as usize].is_empty() {
+                places.extend([q, q + 1]);
+            }
+        }
         places.sort_unstable();
         places.dedup();
         let mut best: Option<(f64, usize, Stop, Summary)> = None;
