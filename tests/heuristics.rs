@@ -9,7 +9,7 @@ use evplan::bench::generate::{GenParams, generate};
 use evplan::eval::{PlanMeta, evaluate, to_plan};
 use evplan::instance::Instance;
 use evplan::model::Trip;
-use evplan::solve::aco::{Aco, AcoParams};
+use evplan::solve::aco::{Aco, AcoParams, Deposit};
 use evplan::solve::alns::{Alns, AlnsParams, Dod};
 use evplan::solve::better;
 use evplan::solve::hybrid::{Hybrid, HybridParams, Policy};
@@ -279,7 +279,20 @@ fn parameter_variants_work() {
             rho: 0.1,
             ants: 4,
             local_search: 5,
+            ..AcoParams::default()
         },
+    }));
+    for deposit in [Deposit::Elitist, Deposit::MaxMin] {
+        solvers.push(Box::new(Aco {
+            params: AcoParams {
+                deposit,
+                candidates: 4,
+                ..AcoParams::paper()
+            },
+        }));
+    }
+    solvers.push(Box::new(Alns {
+        params: AlnsParams::paper(),
     }));
     solvers.push(Box::new(Hybrid {
         params: HybridParams {
@@ -302,8 +315,12 @@ fn tenure_follows_the_paper() {
     assert_eq!(Tenure::Quarter.of(120), 30);
     assert_eq!(Tenure::Full.of(120), 120);
     assert_eq!(Tenure::Sixth.of(3), 1);
-    let p = AcoParams::default();
+    let p = AcoParams::paper();
     assert_eq!((p.alpha, p.beta, p.rho, p.ants), (1.0, 2.0, 0.01, 10));
+    assert_eq!(
+        (p.deposit, p.local_search, p.candidates),
+        (Deposit::Elitist, 0, 0)
+    );
     assert_eq!(AlnsParams::default().dod, Dod::Fixed(0.5));
 }
 

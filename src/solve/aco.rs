@@ -1,8 +1,7 @@
-//! Ant colony optimisation (DESIGN §6, the paper's ACO; Ant System with
-//! elitist reinforcement).
+//! Ant colony optimisation (DESIGN §6, the paper's ACO).
 //!
 //! - Nodes: the start and every (event, candidate) pair; pheromone τ on
-//!   every ordered pair of nodes, τ₀ = g(BFD plan).
+//!   every ordered pair of nodes.
 //! - Each ant builds a visit order from the start: the next node is drawn
 //!   with probability ∝ τ^α · η^β among the unvisited events' candidates
 //!   that are on time and still let the car reach the next fixed event or
@@ -10,49 +9,99 @@
 //!   them, so the fixed order holds by construction); when none is, the next
 //!   fixed event or separator is taken. η = 1 / (w_d · km / N_D + w_t ·
 //!   (drive + wait) minutes / N_T + δ): the inverse of the combined
-//!   distance/time cost of the step, with δ = [`ETA_FLOOR`].
+//!   distance/time cost of the step, with δ = [`ETA_FLOOR`]. With a
+//!   candidate list ([`AcoParams::candidates`] = k) only the k cheapest
+//!   flexible steps are drawn from (and the next fixed event).
 //! - Charging of each ant's order is planned by the greedy planner.
-//! - Pheromone: evaporation τ ← (1 − ρ) τ on every pair, then reinforcement
-//!   by g(s) = 1 / f(s) on the pairs of the iteration's best and of the best
-//!   plan so far (f: the penalised cost).
-//! - Defaults α = 1, β = 2, ρ = 0.01, 10 ants: the paper's best.
-//! - Optional (off by default, not in the paper): a best-improvement descent
-//!   with the tabu search's moves on each iteration's best ant.
+//! - Goodness g(s) = 1 / (f(s) − o), f the penalised cost and o the part of
+//!   f that the lower bounds fix (w_d·LB_D/N_D + w_t·LB_T/N_T; the paper's
+//!   objective has no such part), or 1 / f(s) ([`AcoParams::net`] off).
+//! - Reinforcement ([`Deposit`]): the paper's Ant System with elitist
+//!   reinforcement (every ant deposits g(s), the best plan so far g(best)
+//!   once more); the iteration's best and the best so far; or MAX–MIN
+//!   (the iteration's best, every [`MMAS_BEST_EVERY`]th iteration the best
+//!   so far, τ within [τ_min, τ_max], τ₀ = τ_max). Evaporation τ ← (1 − ρ) τ
+//!   first, on every pair.
+//! - Presets: [`AcoParams::paper`] (Ant System with elitist reinforcement,
+//!   α = 1, β = 2, ρ = 0.01, 10 ants, no local search) and
+//!   [`AcoParams::default`] (what measured best at the paper's budget, see
+//!   docs/heuristics.md).
+//! - Optional: a best-improvement descent with the tabu search's moves on
+//!   each iteration's best ant ([`AcoParams::local_search`] steps).
 
 mod build;
+mod pheromone;
 
+use self::pheromone::Trails;
 use super::moves::{Search, block, insert, settle, swap};
 use super::{Context, ProgressEvent, Solution, Solver, bfd};
 use super::{Tracker, better};
-use crate::eval::{Stop, plan_charging};
+use crate::eval::{Cost, Stop, plan_charging};
 use crate::instance::Instance;
 
 /// δ in η: keeps zero-cost steps (same location) from dominating infinitely.
 pub const ETA_FLOOR: f64 = 1e-3;
 
+/// MAX–MIN: the best plan so far reinforces every this many iterations
+/// (the iteration's best the others).
+pub const MMAS_BEST_EVERY: u64 = 5;
+
+/// How the ants reinforce the trails.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Deposit {
+    /// Ant System with elitist reinforcement (the paper's): every ant of
+    /// the iteration, and the best plan so far once more.
+    Elitist,
+    /// The iteration's best ant and the best plan so far.
+    Best,
+    /// MAX–MIN ant system: one plan per iteration, τ kept within bounds.
+    MaxMin,
+}
+
 /// Parameters of the ant colony.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AcoParams {
-    /// Weight of the pheromone, α (default 1).
+    /// Weight of the pheromone, α.
     pub alpha: f64,
-    /// Weight of the heuristic, β (default 2).
+    /// Weight of the heuristic, β.
     pub beta: f64,
-    /// Evaporation rate, ρ (default 0.01).
+    /// Evaporation rate, ρ.
     pub rho: f64,
-    /// Ants per iteration (default 10).
+    /// Ants per iteration.
     pub ants: usize,
-    /// Descent steps on each iteration's best ant (default 0: none).
+    /// Descent steps on each iteration's best ant (0: none).
     pub local_search: usize,
+    /// The reinforcement rule.
+    pub deposit: Deposit,
+    /// g(s) = 1 / (f(s) − o) (the paper's objective) instead of 1 / f(s).
+    pub net: bool,
+    /// Flexible steps an ant draws from: the k cheapest (0: all).
+    pub candidates: usize,
 }
 
-impl Default for AcoParams {
-    fn default() -> Self {
+impl AcoParams {
+    /// The paper's ACO: Ant System with elitist reinforcement, α = 1,
+    /// β = 2, ρ = 0.01, 10 ants, no candidate list, no local search.
+    pub fn paper() -> AcoParams {
         AcoParams {
             alpha: 1.0,
             beta: 2.0,
             rho: 0.01,
             ants: 10,
             local_search: 0,
+            deposit: Deposit::Elitist,
+            net: true,
+            candidates: 0,
+        }
+    }
+}
+
+impl Default for AcoParams {
+    fn default() -> Self {
+        AcoParams {
+            deposit: Deposit::Best,
+            net: false,
+            ..AcoParams::paper()
         }
     }
 }
@@ -78,9 +127,10 @@ impl Solver for Aco {
     }
 }
 
-/// g(s) = 1 / f(s) on the penalised cost.
-fn goodness(penalised: f64) -> f64 {
-    1.0 / penalised.max(1e-9)
+/// The part of f that the lower bounds fix: w_d·LB_D/N_D + w_t·LB_T/N_T.
+fn fixed_part(inst: &Instance) -> f64 {
+    inst.weights.distance * inst.bounds.distance_km / inst.norm.distance_km
+        + inst.weights.time * inst.bounds.day_minutes / inst.norm.day_minutes
 }
 
 impl Aco {
@@ -91,44 +141,75 @@ impl Aco {
             solver: self.name(),
         });
         let p = self.params;
+        let offset = if p.net { fixed_part(inst) } else { 0.0 };
+        let goodness = |c: &Cost| {
+            let f = c.penalised();
+            1.0 / (f - offset).max(1e-9 * f.abs().max(1.0))
+        };
         let mut rng = ctx.rng.clone();
         let mut scratch = Vec::new();
         let mut route = start;
         let cost = settle(inst, &mut route, &mut scratch);
         let mut tracker = Tracker::new(ctx, route, cost);
         let graph = build::Graph::new(inst);
-        let mut tau = vec![goodness(cost.penalised()); graph.nodes * graph.nodes];
+        let max_min = p.deposit == Deposit::MaxMin;
+        let bounds = Trails::max_min(goodness(&cost), p.rho, inst.n());
+        let mut trails = Trails::new(
+            graph.nodes,
+            if max_min { bounds.1 } else { goodness(&cost) },
+        );
+        if max_min {
+            trails.bound(bounds);
+        }
         let (mut it, mut stale, mut improved_by_descent) = (0u64, 0u64, 0u64);
         let mut ant = build::Ant::new(inst, &graph);
+        let mut walks: Vec<(Vec<Stop>, Cost)> = Vec::with_capacity(p.ants.max(1));
         while !ctx.should_stop(it, stale) {
             it += 1;
-            let mut iter_best: Option<(Vec<Stop>, crate::eval::Cost)> = None;
-            for _ in 0..p.ants.max(1) {
-                let mut r = ant.walk(&tau, &p, &mut rng);
+            walks.clear();
+            let mut best_k = 0;
+            for k in 0..p.ants.max(1) {
+                let mut r = ant.walk(&trails.tau, &p, &mut rng);
                 let c = plan_charging(inst, &mut r, &mut scratch);
-
-                if iter_best.as_ref().is_none_or(|(_, b)| better(&c, b)) {
-                    iter_best = Some((r, c));
+                if k > 0 && better(&c, &walks[best_k].1) {
+                    best_k = k;
                 }
+                walks.push((r, c));
             }
-            let Some((mut r, mut c)) = iter_best else {
-                break;
-            };
+            let (mut r, mut c) = walks.swap_remove(best_k);
             if p.local_search > 0 {
                 let before = c;
                 c = descend(inst, &mut r, c, p.local_search, &mut scratch);
                 improved_by_descent += u64::from(better(&c, &before));
             }
-            for t in tau.iter_mut() {
-                *t *= 1.0 - p.rho;
+            trails.evaporate(p.rho);
+            let improved = tracker.offer(ctx, it, &r, &c);
+            stale = if improved { 0 } else { stale + 1 };
+            let g_best = goodness(&tracker.cost);
+            match p.deposit {
+                Deposit::Elitist => {
+                    for (w, wc) in &walks {
+                        trails.deposit(&graph, w, goodness(wc));
+                    }
+                    trails.deposit(&graph, &r, goodness(&c));
+                    trails.deposit(&graph, &tracker.route, g_best);
+                }
+                Deposit::Best => {
+                    trails.deposit(&graph, &r, goodness(&c));
+                    trails.deposit(&graph, &tracker.route, g_best);
+                }
+                Deposit::MaxMin => {
+                    if improved {
+                        trails.bound(Trails::max_min(g_best, p.rho, inst.n()));
+                    }
+                    if it % MMAS_BEST_EVERY == 0 {
+                        trails.deposit(&graph, &tracker.route, g_best);
+                    } else {
+                        trails.deposit(&graph, &r, goodness(&c));
+                    }
+                    trails.clamp();
+                }
             }
-            graph.deposit(&mut tau, &r, goodness(c.penalised()));
-            if tracker.offer(ctx, it, &r, &c) {
-                stale = 0;
-            } else {
-                stale += 1;
-            }
-            graph.deposit(&mut tau, &tracker.route, goodness(tracker.cost.penalised()));
             tracker.heartbeat(ctx, it, stale);
         }
         let stats = vec![
@@ -149,10 +230,10 @@ impl Aco {
 pub fn descend(
     inst: &Instance,
     route: &mut Vec<Stop>,
-    mut cost: crate::eval::Cost,
+    mut cost: Cost,
     steps: usize,
     scratch: &mut Vec<crate::eval::Visit>,
-) -> crate::eval::Cost {
+) -> Cost {
     let mut s = Search::new(inst, route.clone());
     for _ in 0..steps {
         let mut best: Option<(f64, super::moves::Move)> = None;

@@ -9,17 +9,22 @@
 //!   (default 0.5, the paper's), increasing over the run, or random per
 //!   iteration. Operators: random, worst (largest saving), related (Shaw).
 //!   The other stops keep their order, so the fixed order is never broken.
-//! - Repair: random (random order, each at its cheapest slot), constructive
-//!   (cheapest insertion), exact (the MIP on at most three removed events,
-//!   see [`exact_repair`]). Then charging is confirmed by the evaluator and
-//!   re-planned by the greedy planner when the range falls short or the plan
-//!   is a new best.
+//! - Repair: random (the paper's: each at a random position and candidate,
+//!   on time or not), random-cheapest (random order, each at its cheapest
+//!   slot), constructive (cheapest insertion), exact (the MIP on at most
+//!   three removed events, see [`exact_repair`]). Then charging is confirmed
+//!   by the evaluator and re-planned by the greedy planner when the range
+//!   falls short or the plan is a new best.
+//! - Presets: [`AlnsParams::default`] repairs with random-cheapest,
+//!   constructive and exact; [`AlnsParams::paper`] with the paper's random,
+//!   constructive and exact.
 //! - Selection: one roulette wheel for destroy and one for repair; scores
 //!   33 (new best), 9 (better), 13 (accepted), 0 (rejected), decay 0.8.
 //! - Acceptance: simulated annealing on the penalised cost ([`accept`]).
 //! - Statistics per operator: times used and outcomes, final weight.
 
 pub mod accept;
+pub mod cheapest_random_repair;
 pub mod exact_repair;
 pub mod greedy_repair;
 pub mod random_removal;
@@ -98,8 +103,10 @@ pub enum Destroy {
 /// The repair operators.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Repair {
-    /// Random order, each at its cheapest slot.
+    /// The paper's: random order, each at a random position and candidate.
     Random,
+    /// Random order, each at its cheapest slot.
+    RandomCheapest,
     /// Cheapest insertion.
     Constructive,
     /// The MIP on small removed sets.
@@ -135,7 +142,7 @@ impl Default for AlnsParams {
                 (Destroy::Related, 1.0),
             ],
             repair: vec![
-                (Repair::Random, 1.0),
+                (Repair::RandomCheapest, 1.0),
                 (Repair::Constructive, 1.0),
                 (Repair::Exact, 1.0),
             ],
@@ -143,6 +150,21 @@ impl Default for AlnsParams {
             decay: 0.8,
             accept: Annealing::default(),
             exact: ExactLimits::default(),
+        }
+    }
+}
+
+impl AlnsParams {
+    /// The paper's operators: its random repair (random positions) instead
+    /// of randomised cheapest insertion; the rest as [`AlnsParams::default`].
+    pub fn paper() -> AlnsParams {
+        AlnsParams {
+            repair: vec![
+                (Repair::Random, 1.0),
+                (Repair::Constructive, 1.0),
+                (Repair::Exact, 1.0),
+            ],
+            ..AlnsParams::default()
         }
     }
 }
@@ -193,6 +215,7 @@ impl Alns {
         let mut destroy_tally = vec![Tally::default(); p.destroy.len()];
         let mut repair_tally = vec![Tally::default(); p.repair.len()];
         let mut repair_time = vec![0.0; p.repair.len()];
+        let mut cache = exact_repair::Cache::default();
         let t0 = p.accept.start_temperature(cost.penalised());
         let (mut it, mut stale, mut mip_used) = (0u64, 0u64, 0u64);
         let removable = |s: &Search| -> Vec<usize> {
@@ -230,9 +253,12 @@ impl Alns {
             let t_rep = std::time::Instant::now();
             match p.repair[r].0 {
                 Repair::Random => random_repair::repair(&mut s, &mut removed, &mut rng),
+                Repair::RandomCheapest => {
+                    cheapest_random_repair::repair(&mut s, &mut removed, &mut rng)
+                }
                 Repair::Constructive => greedy_repair::repair(&mut s, &mut removed),
                 Repair::Exact => {
-                    if exact_repair::repair(&mut s, &mut removed, &p.exact, ctx)
+                    if exact_repair::repair(&mut s, &mut removed, &p.exact, ctx, &mut cache)
                         == exact_repair::ExactResult::Mip
                     {
                         mip_used += 1;
@@ -294,6 +320,10 @@ impl Alns {
             ));
         }
         stats.push(("exact repairs by the MIP".into(), mip_used.to_string()));
+        stats.push((
+            "exact repairs from the cache".into(),
+            cache.hits.to_string(),
+        ));
         stats.push(("repair seconds".into(), format!("{repair_time:.3?}")));
         stats.push(("best_at".into(), tracker.found_at.to_string()));
         tracker.finish(inst, ctx, self.name(), it, stats)

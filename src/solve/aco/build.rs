@@ -43,22 +43,13 @@ impl Graph {
             .unwrap_or(0);
         self.first[ev] + k
     }
-
-    /// Adds `g` to τ on every pair of consecutive nodes of `route` (from the start).
-    pub fn deposit(&self, tau: &mut [f64], route: &[Stop], g: f64) {
-        let mut prev = 0;
-        for s in route {
-            let node = self.node_of(s);
-            tau[prev * self.nodes + node] += g;
-            prev = node;
-        }
-    }
 }
 
 /// One option of a construction step.
 #[derive(Debug, Clone, Copy)]
 struct Step {
     weight: f64,
+    cost: f64,
     ev: usize,
     k: usize,
 }
@@ -148,10 +139,21 @@ impl<'a> Ant<'a> {
                     let tau_here = tau[row + self.graph.node_of(&Stop::new(e, loc))];
                     self.options.push(Step {
                         weight: Self::weight(p, tau_here, cost),
+                        cost,
                         ev: e,
                         k,
                     });
                 }
+            }
+            if p.candidates > 0 && self.options.len() > p.candidates {
+                // The candidate list: the k cheapest steps (ties by event).
+                self.options
+                    .select_nth_unstable_by(p.candidates - 1, |a, b| {
+                        a.cost
+                            .total_cmp(&b.cost)
+                            .then((a.ev, a.k).cmp(&(b.ev, b.k)))
+                    });
+                self.options.truncate(p.candidates);
             }
             if let Some(e) = next {
                 self.push_all(e, tau, row, p, t, cur);
@@ -196,6 +198,7 @@ impl<'a> Ant<'a> {
             let tau_here = tau[row + self.graph.node_of(&Stop::new(e, loc))];
             self.options.push(Step {
                 weight: Self::weight(p, tau_here, cost),
+                cost,
                 ev: e,
                 k,
             });

@@ -9,6 +9,8 @@
 //!   insertion, with a node limit (deterministic) and, only when the run has
 //!   a time limit, a time limit of at most [`ExactLimits::time_s`]. It is
 //!   asked only when that insertion is feasible.
+//! - Repeats: the MIP's answer for a partial route and removed set is kept
+//!   in a [`Cache`] for the run, so the same repair is solved once.
 //! - Larger trips: the MIP takes 0.2–1.5 s per repair at N = 30–120, too
 //!   slow for an inner loop, so [`enumerate`] tries every combination of the
 //!   [`ExactLimits::slots`] cheapest slots of each removed event (position
@@ -16,6 +18,7 @@
 //!   summaries and takes the best: exhaustive within those slots, exact for
 //!   the clock and the distance, charging kept.
 
+use std::collections::HashMap;
 use std::time::Duration;
 
 use super::greedy_repair;
@@ -66,12 +69,38 @@ pub enum ExactResult {
     Enumerated,
 }
 
+/// The MIP's answers of one run: partial route (events and locations) and
+/// removed events to the MIP's route, or `None` when it found nothing better
+/// than the cheapest insertion.
+#[derive(Debug, Default)]
+pub struct Cache {
+    answers: HashMap<Vec<u32>, Option<Vec<Stop>>>,
+    /// Repairs answered from the cache.
+    pub hits: u64,
+}
+
+impl Cache {
+    /// The key of a partial route and a removed set.
+    fn key(kept: &[Stop], removed: &[usize]) -> Vec<u32> {
+        let mut sorted: Vec<u32> = removed.iter().map(|&e| e as u32).collect();
+        sorted.sort_unstable();
+        let mut key = Vec::with_capacity(2 * kept.len() + 1 + sorted.len());
+        for st in kept {
+            key.extend([st.ev, st.loc]);
+        }
+        key.push(u32::MAX);
+        key.extend(sorted);
+        key
+    }
+}
+
 /// Inserts `removed` into the route of `s`.
 pub fn repair(
     s: &mut Search,
     removed: &mut Vec<usize>,
     limits: &ExactLimits,
     ctx: &Context,
+    cache: &mut Cache,
 ) -> ExactResult {
     let inst = s.inst();
     greedy_repair::repair_but(s, removed, limits.max);
@@ -84,12 +113,28 @@ pub fn repair(
     }
     let kept = s.route().to_vec();
     let exact: Vec<usize> = removed.clone();
+    let key = Cache::key(&kept, &exact);
+    if let Some(answer) = cache.answers.get(&key) {
+        cache.hits += 1;
+        return match answer {
+            Some(route) => {
+                removed.clear();
+                s.replace(route.clone());
+                ExactResult::Mip
+            }
+            None => {
+                greedy_repair::repair(s, removed);
+                ExactResult::Greedy
+            }
+        };
+    }
     greedy_repair::repair(s, removed);
     let warm = s.route().to_vec();
     let warm_cost = evaluate(inst, &warm);
     if !warm_cost.feasible() {
         // The MIP is only asked to improve a feasible insertion (and its
         // infeasibility diagnostics are not needed here).
+        cache.answers.insert(key, None);
         return ExactResult::Greedy;
     }
     let opts = MipOptions {
@@ -103,10 +148,14 @@ pub fn repair(
     let out = mip::repair(inst, &kept, &exact, Some(&warm), &opts, &ctx.cancel);
     match (out.route, out.cost) {
         (Some(route), Some(cost)) if route.len() == warm.len() && better(&cost, &warm_cost) => {
+            cache.answers.insert(key, Some(route.clone()));
             s.replace(route);
             ExactResult::Mip
         }
-        _ => ExactResult::Greedy,
+        _ => {
+            cache.answers.insert(key, None);
+            ExactResult::Greedy
+        }
     }
 }
 

@@ -128,7 +128,12 @@ fn degree_of_destruction_modes() {
 fn every_operator_pair_gives_a_complete_route() {
     let inst = instance(16, 77);
     for d in [Destroy::Random, Destroy::Worst, Destroy::Related] {
-        for r in [Repair::Random, Repair::Constructive, Repair::Exact] {
+        for r in [
+            Repair::Random,
+            Repair::RandomCheapest,
+            Repair::Constructive,
+            Repair::Exact,
+        ] {
             let params = AlnsParams {
                 destroy: vec![(d, 1.0)],
                 repair: vec![(r, 1.0)],
@@ -144,4 +149,62 @@ fn every_operator_pair_gives_a_complete_route() {
             assert!(crate::solve::moves::keeps_order(&inst, &sol.route));
         }
     }
+}
+
+#[test]
+fn the_papers_random_repair_places_anywhere_in_the_fixed_order() {
+    let inst = instance(14, 21);
+    let route = bfd::bfd_route(&inst);
+    let removable: Vec<usize> = (0..route.len())
+        .filter(|&i| {
+            let ev = route[i].ev as usize;
+            inst.windows[ev].kind == Kind::Flexible || inst.events[ev].cands.len() > 1
+        })
+        .collect();
+    assert!(removable.len() >= 4, "the trip has removable events");
+    let take: Vec<usize> = removable.iter().take(4).copied().collect();
+    let events: Vec<usize> = take.iter().map(|&i| route[i].ev as usize).collect();
+    let base: Vec<Stop> = (0..route.len())
+        .filter(|i| !take.contains(i))
+        .map(|i| route[i])
+        .collect();
+    let mut cheapest = Search::new(&inst, base.clone());
+    greedy_repair::repair(&mut cheapest, &mut events.clone());
+    let mut results = std::collections::HashSet::new();
+    for seed in 0..40 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut s = Search::new(&inst, base.clone());
+        let mut removed = events.clone();
+        random_repair::repair(&mut s, &mut removed, &mut rng);
+        assert!(removed.is_empty());
+        assert_eq!(s.len(), inst.n());
+        assert!(crate::solve::moves::keeps_order(&inst, s.route()));
+        results.insert(s.route().to_vec());
+    }
+    assert!(results.len() > 10, "{} different routes", results.len());
+    assert!(results.iter().any(|r| r.as_slice() != cheapest.route()));
+}
+
+#[test]
+fn exact_repairs_of_the_same_removed_set_are_solved_once() {
+    let inst = instance(8, 5);
+    let params = AlnsParams {
+        repair: vec![(Repair::Exact, 1.0)],
+        ..AlnsParams::default()
+    };
+    let mut ctx = Context::new(
+        crate::solve::StopRule::iterations(60),
+        3,
+        &crate::solve::NoProgress,
+    );
+    let sol = Alns { params }.solve(&inst, &mut ctx);
+    let stat = |name: &str| -> u64 {
+        sol.stats
+            .iter()
+            .find(|(k, _)| k == name)
+            .and_then(|(_, v)| v.parse().ok())
+            .expect("the statistic is there")
+    };
+    assert!(stat("exact repairs from the cache") > 0);
+    assert!(crate::solve::moves::keeps_order(&inst, &sol.route));
 }

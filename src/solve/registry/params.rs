@@ -58,15 +58,48 @@ pub(super) fn build_tabu(own: &[(String, String)]) -> Result<Built, ParamError> 
     Ok(Box::new(Tabu { params: p }))
 }
 
-/// ALNS: `dod` = a share (`0.5`), `fixed`, `increasing` or `random` (with
-/// `lo`, `hi`, default 0.1 and 0.9: both average the fixed 0.5); `repair` and
-/// `destroy` = one operator (`random`, `constructive`, `exact`; `random`,
-/// `worst`, `related`) or `all`; the exact repair's limits `exact_max`
-/// (events), `exact_nodes`, `exact_time` (seconds per repair).
+/// The parameters ALNS takes.
+pub(super) const ALNS_KEYS: &[&str] = &[
+    "preset",
+    "dod",
+    "lo",
+    "hi",
+    "repair",
+    "destroy",
+    "exact_max",
+    "exact_nodes",
+    "exact_time",
+];
+
+/// `preset` = `paper` or `default`, wherever it is written in `own`
+/// (it sets the defaults the other parameters change).
+fn preset<'a>(own: &'a [(String, String)], known: &[&str]) -> Result<&'a str, ParamError> {
+    match own.iter().rev().find(|(k, _)| k == "preset") {
+        None => Ok("default"),
+        Some((_, v)) if known.contains(&v.as_str()) => Ok(v.as_str()),
+        Some((k, v)) => Err(bad(k, v, &known.join(" or "))),
+    }
+}
+
+/// ALNS: `preset` = `default` or `paper` (the paper's random repair, and
+/// increasing and random DoD over the whole range 0 to 1); `dod` = a share
+/// (`0.5`), `fixed`, `increasing` or `random` (with `lo`, `hi`; default 0.1
+/// and 0.9, with `preset=paper` 0 and 1: all average the fixed 0.5);
+/// `repair` and `destroy` = one operator (`random`, `random-cheapest`,
+/// `constructive`, `exact`; `random`, `worst`, `related`) or `all`; the
+/// exact repair's limits `exact_max` (events), `exact_nodes`, `exact_time`
+/// (seconds per repair).
 pub(super) fn build_alns(own: &[(String, String)]) -> Result<Built, ParamError> {
     use crate::solve::alns::{Alns, AlnsParams, Destroy, Dod, Repair};
-    let mut p = AlnsParams::default();
-    let (mut kind, mut share, mut lo, mut hi) = ("fixed".to_string(), 0.5, 0.1, 0.9);
+    let paper = preset(own, &["default", "paper"])? == "paper";
+    let base = if paper {
+        AlnsParams::paper()
+    } else {
+        AlnsParams::default()
+    };
+    let mut p = base.clone();
+    let (mut kind, mut share) = ("fixed".to_string(), 0.5);
+    let (mut lo, mut hi) = if paper { (0.0, 1.0) } else { (0.1, 0.9) };
     let unit = |key: &str, value: &str| -> Result<f64, ParamError> {
         let v: f64 = number(key, value, "a share between 0 and 1")?;
         if (0.0..=1.0).contains(&v) {
@@ -77,6 +110,7 @@ pub(super) fn build_alns(own: &[(String, String)]) -> Result<Built, ParamError> 
     };
     for (key, value) in own {
         match key.as_str() {
+            "preset" => {}
             "dod" => match value.as_str() {
                 "fixed" | "increasing" | "random" => kind = value.clone(),
                 _ => {
@@ -89,10 +123,17 @@ pub(super) fn build_alns(own: &[(String, String)]) -> Result<Built, ParamError> 
             "repair" => {
                 p.repair = match value.as_str() {
                     "random" => vec![(Repair::Random, 1.0)],
+                    "random-cheapest" => vec![(Repair::RandomCheapest, 1.0)],
                     "constructive" => vec![(Repair::Constructive, 1.0)],
                     "exact" => vec![(Repair::Exact, 1.0)],
-                    "all" => AlnsParams::default().repair,
-                    _ => return Err(bad(key, value, "random, constructive, exact or all")),
+                    "all" => base.repair.clone(),
+                    _ => {
+                        return Err(bad(
+                            key,
+                            value,
+                            "random, random-cheapest, constructive, exact or all",
+                        ));
+                    }
                 }
             }
             "destroy" => {
@@ -100,28 +141,14 @@ pub(super) fn build_alns(own: &[(String, String)]) -> Result<Built, ParamError> 
                     "random" => vec![(Destroy::Random, 1.0)],
                     "worst" => vec![(Destroy::Worst, 1.0)],
                     "related" => vec![(Destroy::Related, 1.0)],
-                    "all" => AlnsParams::default().destroy,
+                    "all" => base.destroy.clone(),
                     _ => return Err(bad(key, value, "random, worst, related or all")),
                 }
             }
             "exact_max" => p.exact.max = number(key, value, "a whole number of events")?,
             "exact_nodes" => p.exact.nodes = number(key, value, "a whole number of nodes")?,
             "exact_time" => p.exact.time_s = number(key, value, "seconds")?,
-            _ => {
-                return Err(unknown(
-                    key,
-                    &[
-                        "dod",
-                        "lo",
-                        "hi",
-                        "repair",
-                        "destroy",
-                        "exact_max",
-                        "exact_nodes",
-                        "exact_time",
-                    ],
-                ));
-            }
+            _ => return Err(unknown(key, ALNS_KEYS)),
         }
     }
     p.dod = match kind.as_str() {
@@ -132,11 +159,21 @@ pub(super) fn build_alns(own: &[(String, String)]) -> Result<Built, ParamError> 
     Ok(Box::new(Alns { params: p }))
 }
 
-/// ACO: `alpha`, `beta`, `rho`, `ants`, `ls` (descent steps on each
-/// iteration's best ant).
+/// The parameters ACO takes.
+pub(super) const ACO_KEYS: &[&str] = &[
+    "preset", "alpha", "beta", "rho", "ants", "ls", "deposit", "net", "k",
+];
+
+/// ACO: `preset` = `default` or `paper` (Ant System with elitist
+/// reinforcement); `alpha`, `beta`, `rho`, `ants`, `ls` (descent steps on
+/// each iteration's best ant), `deposit` = `elitist`, `best` or `mmas`,
+/// `net` = `on` or `off` (g = 1/(f − o) or 1/f), `k` (candidate list, 0: all).
 pub(super) fn build_aco(own: &[(String, String)]) -> Result<Built, ParamError> {
-    use crate::solve::aco::{Aco, AcoParams};
-    let mut p = AcoParams::default();
+    use crate::solve::aco::{Aco, AcoParams, Deposit};
+    let mut p = match preset(own, &["default", "paper"])? {
+        "paper" => AcoParams::paper(),
+        _ => AcoParams::default(),
+    };
     let real = |key: &str, value: &str| -> Result<f64, ParamError> {
         let v: f64 = number(key, value, "a number ≥ 0")?;
         if v.is_finite() && v >= 0.0 {
@@ -147,6 +184,7 @@ pub(super) fn build_aco(own: &[(String, String)]) -> Result<Built, ParamError> {
     };
     for (key, value) in own {
         match key.as_str() {
+            "preset" => {}
             "alpha" => p.alpha = real(key, value)?,
             "beta" => p.beta = real(key, value)?,
             "rho" => {
@@ -162,7 +200,23 @@ pub(super) fn build_aco(own: &[(String, String)]) -> Result<Built, ParamError> {
                 }
             }
             "ls" => p.local_search = number(key, value, "a whole number of steps")?,
-            _ => return Err(unknown(key, &["alpha", "beta", "rho", "ants", "ls"])),
+            "deposit" => {
+                p.deposit = match value.as_str() {
+                    "elitist" => Deposit::Elitist,
+                    "best" => Deposit::Best,
+                    "mmas" => Deposit::MaxMin,
+                    _ => return Err(bad(key, value, "elitist, best or mmas")),
+                }
+            }
+            "net" => {
+                p.net = match value.as_str() {
+                    "on" => true,
+                    "off" => false,
+                    _ => return Err(bad(key, value, "on or off")),
+                }
+            }
+            "k" => p.candidates = number(key, value, "a whole number of steps (0: all)")?,
+            _ => return Err(unknown(key, ACO_KEYS)),
         }
     }
     Ok(Box::new(Aco { params: p }))
