@@ -26,8 +26,9 @@
 //!   α = 1, β = 2, ρ = 0.01, 10 ants, no local search) and
 //!   [`AcoParams::default`] (what measured best at the paper's budget, see
 //!   docs/heuristics.md).
-//! - Optional: a best-improvement descent with the tabu search's moves on
-//!   each iteration's best ant ([`AcoParams::local_search`] steps).
+//! - Local search (not in the paper, on by default): a best-improvement
+//!   descent with the tabu search's moves on each iteration's best ant, at
+//!   most [`AcoParams::local_search`] steps, before it reinforces.
 
 mod build;
 mod pheromone;
@@ -45,6 +46,9 @@ pub const ETA_FLOOR: f64 = 1e-3;
 /// MAX–MIN: the best plan so far reinforces every this many iterations
 /// (the iteration's best the others).
 pub const MMAS_BEST_EVERY: u64 = 5;
+
+/// Descent steps on each iteration's best ant in [`AcoParams::default`].
+pub const DEFAULT_DESCENT: usize = 10;
 
 /// How the ants reinforce the trails.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -97,10 +101,13 @@ impl AcoParams {
 }
 
 impl Default for AcoParams {
+    /// What measured best at the paper's 300 iterations (docs/heuristics.md):
+    /// the paper's α, β, ρ and colony; the iteration's best and the best so
+    /// far reinforce; 10 descent steps on each iteration's best ant.
     fn default() -> Self {
         AcoParams {
             deposit: Deposit::Best,
-            net: false,
+            local_search: DEFAULT_DESCENT,
             ..AcoParams::paper()
         }
     }

@@ -220,4 +220,47 @@ mod tests {
             Err(ParamError::Bad { .. })
         ));
     }
+
+    #[test]
+    fn presets_build_in_any_order_and_bad_ones_say_why() {
+        for spec in [
+            "alns:preset=paper",
+            "alns:dod=increasing:preset=paper",
+            "alns:preset=default:repair=random-cheapest",
+            "alns:repair=random",
+            "aco:preset=paper",
+            "aco:ants=5:preset=paper",
+            "aco:deposit=mmas:net=on:k=8:ls=3",
+        ] {
+            assert!(build(spec).is_ok(), "{spec}");
+        }
+        for spec in [
+            "alns:preset=pape",
+            "aco:preset=fast",
+            "aco:deposit=all",
+            "aco:net=yes",
+            "alns:repair=shuffle",
+        ] {
+            assert!(matches!(build(spec), Err(ParamError::Bad { .. })), "{spec}");
+        }
+        use crate::solve::aco::{AcoParams, Deposit};
+        use crate::solve::alns::{AlnsParams, Dod, Repair};
+        let own = |spec: &str| split(spec).expect("splits").1;
+        let paper = params::alns_params(&own("alns:dod=increasing:preset=paper")).expect("ok");
+        assert_eq!(paper.dod, Dod::Increasing { from: 0.0, to: 1.0 });
+        assert_eq!(paper.repair, AlnsParams::paper().repair);
+        assert!(paper.repair.iter().any(|r| r.0 == Repair::Random));
+        let ours = params::alns_params(&own("alns:dod=random")).expect("ok");
+        assert_eq!(ours.dod, Dod::Random { lo: 0.1, hi: 0.9 });
+        assert!(ours.repair.iter().any(|r| r.0 == Repair::RandomCheapest));
+        let aco = params::aco_params(&own("aco:ants=5:preset=paper")).expect("ok");
+        assert_eq!(
+            aco,
+            AcoParams {
+                ants: 5,
+                ..AcoParams::paper()
+            }
+        );
+        assert_eq!(aco.deposit, Deposit::Elitist);
+    }
 }

@@ -205,7 +205,7 @@ impl<'a> Ant<'a> {
         }
     }
 
-    /// Draws an option with probability ∝ its weight.
+    /// Draws an option with probability ∝ its weight (Ant System's rule).
     fn draw(&self, rng: &mut ChaCha8Rng) -> Option<Step> {
         let total: f64 = self.options.iter().map(|s| s.weight).sum();
         if !(total > 0.0 && total.is_finite()) {

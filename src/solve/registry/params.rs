@@ -90,7 +90,15 @@ fn preset<'a>(own: &'a [(String, String)], known: &[&str]) -> Result<&'a str, Pa
 /// exact repair's limits `exact_max` (events), `exact_nodes`, `exact_time`
 /// (seconds per repair).
 pub(super) fn build_alns(own: &[(String, String)]) -> Result<Built, ParamError> {
-    use crate::solve::alns::{Alns, AlnsParams, Destroy, Dod, Repair};
+    let params = alns_params(own)?;
+    Ok(Box::new(crate::solve::alns::Alns { params }))
+}
+
+/// The ALNS parameters of `own` (see [`build_alns`]).
+pub(super) fn alns_params(
+    own: &[(String, String)],
+) -> Result<crate::solve::alns::AlnsParams, ParamError> {
+    use crate::solve::alns::{AlnsParams, Destroy, Dod, Repair};
     let paper = preset(own, &["default", "paper"])? == "paper";
     let base = if paper {
         AlnsParams::paper()
@@ -156,7 +164,7 @@ pub(super) fn build_alns(own: &[(String, String)]) -> Result<Built, ParamError> 
         "random" => Dod::Random { lo, hi },
         _ => Dod::Fixed(share),
     };
-    Ok(Box::new(Alns { params: p }))
+    Ok(p)
 }
 
 /// The parameters ACO takes.
@@ -169,7 +177,15 @@ pub(super) const ACO_KEYS: &[&str] = &[
 /// each iteration's best ant), `deposit` = `elitist`, `best` or `mmas`,
 /// `net` = `on` or `off` (g = 1/(f − o) or 1/f), `k` (candidate list, 0: all).
 pub(super) fn build_aco(own: &[(String, String)]) -> Result<Built, ParamError> {
-    use crate::solve::aco::{Aco, AcoParams, Deposit};
+    let params = aco_params(own)?;
+    Ok(Box::new(crate::solve::aco::Aco { params }))
+}
+
+/// The ACO parameters of `own` (see [`build_aco`]).
+pub(super) fn aco_params(
+    own: &[(String, String)],
+) -> Result<crate::solve::aco::AcoParams, ParamError> {
+    use crate::solve::aco::{AcoParams, Deposit};
     let mut p = match preset(own, &["default", "paper"])? {
         "paper" => AcoParams::paper(),
         _ => AcoParams::default(),
@@ -219,7 +235,7 @@ pub(super) fn build_aco(own: &[(String, String)]) -> Result<Built, ParamError> {
             _ => return Err(unknown(key, ACO_KEYS)),
         }
     }
-    Ok(Box::new(Aco { params: p }))
+    Ok(p)
 }
 
 /// The hybrid `auto`: `policy` = `paper` or `anytime`; `alns_share`, `polish`,
