@@ -170,24 +170,30 @@ fn main() {
                         .find(|(key, _)| key == k)
                         .map_or("-", |(_, v)| v.as_str())
                 };
+                let st2 = |a: &str, b: &str| if st(a) == "-" { st(b) } else { st(a) };
                 eprintln!(
                     "N={n} seed={seed} {name} optimal={} wall={w:.2} cpu={c:.2} f={:.6} bound={} gap={} \
-                     cg_bound={} cg_lp={} cg_rounds={} cg_converged={} cg_columns={} listed={} \
-                     cg_secs=[{}] cg_note={} kept={} mip={}",
+                     cg_bound={} cg_lp={} warm_master={} cg_rounds={} cg_converged={} cuts={} cg_columns={} listed={} \
+                     cg_secs=[{}] cg_note={} kept={} mip={} mip_s=[build {} cuts {} solve {}]",
                     s.optimal,
                     s.cost.objective,
                     s.bound.map_or("-".into(), |b| format!("{b:.6}")),
                     gap.map_or("-".into(), |g| format!("{:.3}%", 100.0 * g)),
                     st("cg_bound"),
                     st("cg_lp"),
+                    st("cg_warm_master"),
                     st("cg_rounds"),
                     st("cg_converged"),
+                    st("cg_cuts"),
                     st("cg_columns"),
                     st("cg_enumerated"),
                     st("cg_secs"),
                     st("cg_note"),
                     st("mip_nodes_kept"),
                     st("mip_status"),
+                    st2("mip_build_s", "build_s"),
+                    st2("mip_cuts_s", "cuts_s"),
+                    st2("mip_solve_s", "solve_s"),
                 );
             }
         }

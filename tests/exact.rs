@@ -87,7 +87,7 @@ fn the_bound_never_exceeds_the_enumerated_optimum_on_tiny_trips() {
 
 #[test]
 fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
-    let mut tight = 0;
+    let (mut tight, mut cuts, mut raised) = (0, 0, 0);
     for (k, events) in [8usize, 10, 12, 14].into_iter().enumerate() {
         for seed in 0..3u64 {
             let trip = generate(&GenParams::new(events, 0, 700 + 10 * k as u64 + seed));
@@ -108,6 +108,30 @@ fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
                 .unwrap_or_else(|| panic!("{what}: no bound: {:?}", cg.note));
             assert!(b <= f + 1e-9, "{what}: bound {b} above the optimum {f}");
             tight += usize::from(f - b <= 0.02 * f.abs());
+            // The root alone, with and without subset-row cuts.
+            let root_bound = |cut_rounds: usize| {
+                let opts = CgOptions {
+                    enumerate: 0,
+                    cut_rounds,
+                    ..CgOptions::default()
+                };
+                let cg = root(
+                    &inst,
+                    &bfd::bfd_route(&inst),
+                    Some(f),
+                    &opts,
+                    &AtomicBool::new(false),
+                );
+                (cg.bound.unwrap_or(f64::NEG_INFINITY), cg.cuts)
+            };
+            let ((with, n), (without, _)) = (root_bound(20), root_bound(0));
+            assert!(
+                with <= f + 1e-9,
+                "{what}: bound with cuts {with} above the optimum {f}"
+            );
+            assert!(with >= without - 1e-9, "{what}: cuts lowered the bound");
+            cuts += n;
+            raised += usize::from(with > without + 1e-9);
             let s = solve(&Exact::default(), &inst);
             assert!(s.optimal, "{what}: {:?}", s.stats);
             assert!(
@@ -121,10 +145,12 @@ fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
             );
         }
     }
+    eprintln!("{cuts} subset-row cuts; they raised the root bound on {raised} of 12 trips");
     assert!(
         tight >= 6,
         "the bound was within 2 % on {tight} of 12 trips"
     );
+    assert!(raised > 0, "the cuts never raised the root bound");
 }
 
 /// True when every flexible stop of `route` is among the nodes `allowed`
@@ -215,4 +241,43 @@ fn elimination_keeps_the_mips_optimum_on_generated_trips() {
             eprintln!("{what}: {kept} nodes kept, {banned} drives left out");
         }
     }
+}
+
+#[test]
+fn the_master_never_values_a_plan_above_its_f() {
+    // Every plan, alone in the master (max_rounds 0: no pricing), is a point
+    // of it with the same f or less; the cap rows only raise that value.
+    let (mut plans, mut tighter, mut exact_with, mut exact_without) = (0, 0, 0, 0);
+    for seed in 0..40u64 {
+        let trip = tiny_trips::tiny(seed);
+        let inst = prepare(&trip).expect("compiles");
+        let (best, sample) = tiny_trips::enumerate(&inst, |_| true);
+        let Some((_, opt)) = best else { continue };
+        for plan in std::iter::once(&opt).chain(&sample) {
+            let f = evaluate(&inst, plan).objective;
+            let value = |caps: bool| {
+                let opts = CgOptions {
+                    max_rounds: 0,
+                    caps,
+                    ..CgOptions::default()
+                };
+                root(&inst, plan, None, &opts, &AtomicBool::new(false))
+                    .warm_master
+                    .unwrap_or_else(|| panic!("tiny {seed}: the plan is not a point of the master"))
+            };
+            let (with, without) = (value(true), value(false));
+            let tol = 1e-9 * f.abs().max(1.0);
+            assert!(with <= f + tol, "tiny {seed}: master {with} above f {f}");
+            assert!(without <= with + tol, "tiny {seed}: caps lowered it");
+            plans += 1;
+            tighter += usize::from(with > without + tol);
+            exact_with += usize::from(with >= f - 1e-7);
+            exact_without += usize::from(without >= f - 1e-7);
+        }
+    }
+    eprintln!(
+        "{plans} plans: the master's value is f on {exact_with} with caps, {exact_without} without; tighter on {tighter}"
+    );
+    assert!(plans >= 200, "{plans} plans");
+    assert!(tighter > 0, "the cap rows never changed the master's value");
 }

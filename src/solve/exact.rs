@@ -12,6 +12,7 @@
 
 mod cg;
 mod column;
+mod cuts;
 mod enumerate;
 mod master;
 mod pricing;
@@ -252,6 +253,7 @@ fn cg_stats(cg: &CgOutcome) -> Vec<(String, String)> {
         ("cg_labels".to_string(), cg.labels.to_string()),
         ("cg_converged".to_string(), cg.converged.to_string()),
         ("cg_enumerated".to_string(), cg.enumerated.to_string()),
+        ("cg_cuts".to_string(), cg.cuts.to_string()),
         (
             "cg_secs".to_string(),
             format!(
@@ -262,6 +264,9 @@ fn cg_stats(cg: &CgOutcome) -> Vec<(String, String)> {
     ];
     if let Some(b) = cg.bound {
         s.push(("cg_bound".into(), format!("{b:.9}")));
+    }
+    if let Some(v) = cg.warm_master {
+        s.push(("cg_warm_master".into(), format!("{v:.9}")));
     }
     if let Some(v) = cg.lp {
         s.push(("cg_lp".into(), format!("{v:.9}")));

@@ -7,12 +7,16 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use super::column::{self, Column};
+use super::cuts;
 use super::enumerate;
 use super::master::{self, Layout};
 use super::pricing::{self, neighbourhoods};
 use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::{Instance, NEVER_AFTER, Secs};
+
+/// Subset-row cuts at most (pricing keeps one bit per cut in a `u128`).
+const MAX_CUTS: usize = 128;
 
 /// Integer master solves with no-good rows at most.
 const MAX_NOGOODS: usize = 30;
@@ -34,12 +38,22 @@ pub struct CgOptions {
     pub max_labels: usize,
     /// Labels per heuristic pricing call at most (columns only).
     pub heuristic_labels: usize,
-    /// ng neighbourhood size.
+    /// ng neighbourhood size (128 and more: elementary routes only).
     pub ng: usize,
+    /// The smaller neighbourhood a segment is priced with again when its
+    /// exact pricing stops at the label limit (0: none).
+    pub ng_fallback: usize,
     /// Routes added per segment and round at most.
     pub keep: usize,
     /// Stop here (the bound so far stays valid).
     pub deadline: Option<Instant>,
+    /// The master's cap rows (docs/mip.md, "Day routes"); off only to
+    /// measure what they add.
+    pub caps: bool,
+    /// Rounds of subset-row cut separation at most (0: no cuts).
+    pub cut_rounds: usize,
+    /// Cuts added per separation round at most.
+    pub cuts_per_round: usize,
 }
 
 impl Default for CgOptions {
@@ -49,9 +63,13 @@ impl Default for CgOptions {
             max_rounds: 400,
             max_labels: 400_000,
             heuristic_labels: 40_000,
-            ng: 8,
+            ng: 128,
+            ng_fallback: 8,
             keep: 20,
             deadline: None,
+            caps: true,
+            cut_rounds: 0,
+            cuts_per_round: 16,
         }
     }
 }
@@ -77,6 +95,12 @@ pub struct CgOutcome {
     pub enumerated: usize,
     /// The bound proves the best plan (the warm start's or `plan`) optimal.
     pub proven: bool,
+    /// The master's value of the warm start's plan alone (at most its f:
+    /// the gap between the two is what the master's battery relaxation
+    /// leaves out of that plan).
+    pub warm_master: Option<f64>,
+    /// Subset-row cuts added.
+    pub cuts: usize,
     /// Why no bound could be computed, if so.
     pub note: Option<String>,
     /// Seconds in the master LPs, pricing, listing and integer masters.
@@ -105,8 +129,10 @@ pub fn root(
         return out;
     }
     let segs = segments::segments(inst);
-    let lay = Layout::new(inst, &segs);
+    let mut lay = Layout::new(inst, &segs, opts.caps);
+    let mut cut_rounds = 0;
     let ng = neighbourhoods(inst, opts.ng);
+    let ng_small = (opts.ng_fallback > 0).then(|| neighbourhoods(inst, opts.ng_fallback));
     let (horizons, capped) = horizons(inst, &segs, upper);
     let mut cols: Vec<Column> = Vec::new();
     let mut seen: HashSet<(usize, usize, Vec<Stop>)> = HashSet::new();
@@ -122,6 +148,9 @@ pub fn root(
         for c in split {
             push(&mut cols, c);
         }
+        out.warm_master = master::solve(inst, &lay, &cols, false, 1e9, &[])
+            .filter(|m| !m.artificial)
+            .map(|m| m.value);
     }
     let left = |opts: &CgOptions| {
         opts.deadline.map_or(1e9, |d| {
@@ -157,21 +186,34 @@ pub fn root(
         let t = Instant::now();
         for s in 0..segs.len() {
             let p = lay.prices(inst, &segs, s, &lp.duals);
-            let priced = pricing::price(
-                inst,
-                &work[s],
-                &p,
-                &ng,
-                horizons[s],
-                opts.keep,
-                if heuristic {
-                    opts.heuristic_labels
-                } else {
-                    opts.max_labels
-                },
-                opts.deadline,
-                heuristic,
-            );
+            let labels = if heuristic {
+                opts.heuristic_labels
+            } else {
+                opts.max_labels
+            };
+            let run = |ng: &[u128]| {
+                let (seg, h) = (&work[s], horizons[s]);
+                pricing::price(
+                    inst,
+                    seg,
+                    &p,
+                    ng,
+                    h,
+                    opts.keep,
+                    labels,
+                    opts.deadline,
+                    heuristic,
+                )
+            };
+            let mut priced = run(&ng);
+            // Elementary pricing stopped: the ng-route relaxation, weaker
+            // but often within the limit, still gives this segment's bound.
+            if let (false, false, Some(small)) = (heuristic, priced.exact, &ng_small) {
+                out.labels += priced.labels;
+                let first = std::mem::take(&mut priced.routes);
+                priced = run(small);
+                priced.routes.extend(first);
+            }
             out.labels += priced.labels;
             exact &= priced.exact;
             if !priced.exact {
@@ -248,6 +290,20 @@ pub fn root(
         }
         out.secs[2] += t.elapsed().as_secs_f64();
         if added == 0 {
+            // The LP is optimal over all routes: cut it off, or stop.
+            if exact && cut_rounds < opts.cut_rounds && out.cuts < MAX_CUTS {
+                let have: Vec<u128> = lay.cut_sets().collect();
+                let room = opts.cuts_per_round.min(MAX_CUTS - out.cuts);
+                let new = cuts::separate(inst, &cols, &lp.x, &have, room);
+                if !new.is_empty() {
+                    cut_rounds += 1;
+                    out.cuts += new.len();
+                    for set in new {
+                        lay.add_cut(set);
+                    }
+                    continue;
+                }
+            }
             out.converged = exact;
             break;
         }

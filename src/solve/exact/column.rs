@@ -3,7 +3,12 @@
 //! docs/model.md (earliest schedule); the gain of a charging stop is its
 //! *potential*: the charger's rate (before any curve, an upper bound) times
 //! the plugged time, at most `k_max − k_min`, which is never less than the
-//! true gain of a plan that keeps the reserve.
+//! true gain of a plan that keeps the reserve. A route also carries its
+//! *cap*: the range it leaves its closer with from its last charging stop
+//! on, as if that stop filled the battery (each stop's potential gain
+//! capped at `k_max`); `k_max` for a route that does not charge. It is an
+//! upper bound on the range the route leaves with from any entry (the true
+//! range is monotone in the entry range), which the master's cap rows use.
 
 use super::segments::{Segment, exit_of, latest_arrival};
 use crate::eval::Stop;
@@ -26,6 +31,9 @@ pub(crate) struct Column {
     pub gain_pre: f64,
     /// Potential gain at the closer, km.
     pub gain_close: f64,
+    /// Range on leaving the closer (the end: on arrival) from an unbounded
+    /// entry range, potential gains capped at `k_max`; at most `k_max`, km.
+    pub cap: f64,
     /// Its share of f without the charge term: distance, the day's time
     /// when it closes a day, ε per charge.
     pub cost: f64,
@@ -94,6 +102,21 @@ pub(crate) fn close_step(
     ok.then_some((a, km, gain))
 }
 
+/// The cap after driving `km` and then (if `gain` > 0) charging `gain`
+/// potential km: `min(b − factor·km + gain, k_max)`, from `b` = +∞ before
+/// the first charge (a route's cap is this, at most `k_max`, at the
+/// closer). Monotone and 1-Lipschitz in finite `b`, which pricing's
+/// dominance relies on.
+#[inline]
+pub(crate) fn cap_step(inst: &Instance, b: f64, km: f64, gain: f64) -> f64 {
+    let b = b - inst.factor * km;
+    if gain > 0.0 {
+        (b + gain).min(inst.kmax)
+    } else {
+        b
+    }
+}
+
 /// The share of f of a closing arrival at `a`: the day's time when the
 /// closer ends a day.
 #[inline]
@@ -120,6 +143,7 @@ pub(crate) fn build(
     let (mut t, mut at) = (x.depart, x.loc);
     let w = &inst.weights;
     let (mut km, mut gain_pre, mut charges) = (0.0, 0.0, 0u32);
+    let mut cap = f64::INFINITY;
     for st in flex {
         let (e, l) = (st.ev as usize, st.loc as usize);
         if inst.windows.get(e)?.kind != Kind::Flexible || !inst.events[e].cands.contains(&l) {
@@ -129,6 +153,7 @@ pub(crate) fn build(
         let (g, d, gain) = flex_step(inst, t, at, e, l, charge)?;
         km += d;
         gain_pre += gain;
+        cap = cap_step(inst, cap, d, gain);
         charges += u32::from(charge);
         (t, at) = (g, l);
     }
@@ -153,6 +178,7 @@ pub(crate) fn build(
     let (a, d, gain_close) = close_step(inst, seg.closer, t, at, cl, charge)?;
     km += d;
     charges += u32::from(charge);
+    let cap = cap_step(inst, cap, d, gain_close).min(inst.kmax);
     let cost = w.distance * km / inst.norm.distance_km
         + time_cost(inst, seg, a)
         + w.epsilon * f64::from(charges);
@@ -169,6 +195,7 @@ pub(crate) fn build(
         km,
         gain_pre,
         gain_close,
+        cap,
         cost,
     })
 }

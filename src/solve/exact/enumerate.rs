@@ -6,12 +6,16 @@
 //! completion bound: a backward pass over (node, time bucket) without
 //! elementarity, from the bucket's start (leaving earlier is never worse),
 //! with buckets shorter than every stay so that each step moves forward.
+//! The relaxations value a route's cap (column.rs) at `k_max`, the most it
+//! can be: its reward (≤ 0) is then no smaller than the route's own, so
+//! they stay lower bounds; the listing tracks each route's own cap. Subset-row cuts only add to a
+//! route's reduced cost: the relaxations leave them out, the listing pays them.
 
 use std::cell::Cell;
 use std::time::Instant;
 
-use super::column::{close_step, flex_step, time_cost};
-use super::pricing::Prices;
+use super::column::{cap_step, close_step, flex_step, time_cost};
+use super::pricing::{CutBits, Prices};
 use super::segments::{Segment, exits, latest_arrival};
 use crate::eval::Stop;
 use crate::instance::{Instance, Kind, NEVER_AFTER, Secs};
@@ -43,6 +47,7 @@ struct Ctx<'a> {
     p: &'a Prices,
     horizon: Secs,
     closer_exits: Option<Vec<super::segments::Exit>>,
+    sr: CutBits,
     deadline: Option<Instant>,
     calls: Cell<u64>,
 }
@@ -62,13 +67,15 @@ impl<'a> Ctx<'a> {
             p,
             horizon,
             closer_exits: seg.closer.map(|ev| exits(inst, ev)),
+            sr: CutBits::new(inst, p),
             deadline,
             calls: Cell::new(0),
         }
     }
 
-    /// The cheapest way to close from `loc` leaving at `t`, with its stop.
-    fn close(&self, loc: usize, t: Secs, mut each: impl FnMut(f64, Option<Stop>)) {
+    /// The ways to close from `loc` leaving at `t` with cap `b` (`None`:
+    /// the relaxations' `k_max`): reduced cost and stop.
+    fn close(&self, loc: usize, t: Secs, b: Option<f64>, mut each: impl FnMut(f64, Option<Stop>)) {
         let (inst, seg, p) = (self.inst, self.seg, self.p);
         for &cl in &seg.closer_locs {
             for charge in [false, true] {
@@ -81,7 +88,8 @@ impl<'a> Ctx<'a> {
                 if a > self.horizon {
                     continue;
                 }
-                let mut rc = p.per_km * km + time_cost(inst, seg, a);
+                let cap = b.map_or(inst.kmax, |b| cap_step(inst, b, km, gain).min(inst.kmax));
+                let mut rc = p.per_km * km + time_cost(inst, seg, a) + p.per_cap * cap;
                 if charge {
                     rc += inst.weights.epsilon + p.per_gain_close * gain;
                 }
@@ -114,21 +122,33 @@ impl<'a> Ctx<'a> {
             if charge && !self.inst.can_charge(self.seg.nodes[j].1) {
                 continue;
             }
-            if let Some((g, c)) = self.visit(loc, t, j, charge) {
+            if let Some((g, c, _)) = self.visit(loc, t, j, charge, None) {
                 each(g, c);
             }
         }
     }
 
-    /// Visiting node `j` from `loc` at `t`: departure and reduced cost.
-    fn visit(&self, loc: usize, t: Secs, j: usize, charge: bool) -> Option<(Secs, f64)> {
+    /// Visiting node `j` from `loc` at `t` with cap `b`: departure, reduced
+    /// cost and the cap on leaving (`b` `None`: from +∞).
+    fn visit(
+        &self,
+        loc: usize,
+        t: Secs,
+        j: usize,
+        charge: bool,
+        b: Option<f64>,
+    ) -> Option<(Secs, f64, f64)> {
         let (e, l) = self.seg.nodes[j];
         let (g, km, gain) = flex_step(self.inst, t, loc, e, l, charge)?;
         let mut c = self.p.per_km * km + self.p.per_visit[e];
         if charge {
             c += self.inst.weights.epsilon + self.p.per_gain_pre * gain;
         }
-        Some((g, c))
+        Some((
+            g,
+            c,
+            cap_step(self.inst, b.unwrap_or(f64::INFINITY), km, gain),
+        ))
     }
 }
 
@@ -151,8 +171,18 @@ pub(crate) fn routes(
     let mut path: Vec<Stop> = Vec::new();
     for (k, x) in seg.entries.iter().enumerate() {
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
+        let at = (x.loc, x.depart, c0, f64::INFINITY);
         let ok = dfs(
-            &cx, &comp, grid, k, x.loc, x.depart, c0, 0, threshold, limit, &mut path, &mut out,
+            &cx,
+            &comp,
+            grid,
+            k,
+            at,
+            (0, 0),
+            threshold,
+            limit,
+            &mut path,
+            &mut out,
         );
         if !ok {
             return None;
@@ -206,7 +236,7 @@ fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Vec<Vec<f64>> 
         for j in 0..n {
             let loc = seg.nodes[j].1;
             let mut best = f64::INFINITY;
-            cx.close(loc, t, |rc, _| best = best.min(rc));
+            cx.close(loc, t, None, |rc, _| best = best.min(rc));
             for k in 0..n {
                 if seg.nodes[k].0 == seg.nodes[j].0 {
                     continue;
@@ -250,7 +280,7 @@ pub(crate) fn node_bounds(
     let mut arcs = vec![f64::INFINITY; n * n];
     for (k, x) in seg.entries.iter().enumerate() {
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
-        cx.close(x.loc, x.depart, |rc, _| direct = direct.min(c0 + rc));
+        cx.close(x.loc, x.depart, None, |rc, _| direct = direct.min(c0 + rc));
         for j in 0..n {
             cx.visits(x.loc, x.depart, j, |g, c| {
                 let b = at(g);
@@ -300,10 +330,8 @@ fn dfs(
     comp: &[Vec<f64>],
     grid: (Secs, Secs, usize),
     entry: usize,
-    loc: usize,
-    t: Secs,
-    cost: f64,
-    visited: u128,
+    (loc, t, cost, cap): (usize, Secs, f64, f64),
+    (visited, odd): (u128, u128),
     threshold: f64,
     limit: usize,
     path: &mut Vec<Stop>,
@@ -317,7 +345,7 @@ fn dfs(
         return false;
     }
     let mut full = false;
-    cx.close(loc, t, |rc, stop| {
+    cx.close(loc, t, Some(cap), |rc, stop| {
         if cost + rc <= threshold {
             if out.len() >= limit {
                 full = true;
@@ -337,9 +365,11 @@ fn dfs(
             if charge && !cx.inst.can_charge(l) {
                 continue;
             }
-            let Some((g, c)) = cx.visit(loc, t, j, charge) else {
+            let Some((g, c, b)) = cx.visit(loc, t, j, charge, Some(cap)) else {
                 continue;
             };
+            let (paid, odd) = cx.sr.visit(odd, e);
+            let c = c + paid;
             // The bucket that holds g (its start is ≤ g).
             let gb = (((g - t0) / bucket).max(0) as usize).min(nb);
             if cost + c + comp[j][gb] > threshold {
@@ -355,10 +385,8 @@ fn dfs(
                 comp,
                 grid,
                 entry,
-                l,
-                g,
-                cost + c,
-                visited | 1u128 << e,
+                (l, g, cost + c, b),
+                (visited | 1u128 << e, odd),
                 threshold,
                 limit,
                 path,

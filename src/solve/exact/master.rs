@@ -6,7 +6,15 @@
 //! - the battery between segments: `Q_s` ∈ [k_min, k_max], the range on
 //!   leaving the closer of segment s (`Q_last` = K at the end), with
 //!   `Q_s ≤ Q_{s−1} − factor·km + potential gain` and the arrival at each
-//!   closer `Q_{s−1} − factor·km + gain before it ≥ k_min` (Q_{−1} = k0).
+//!   closer `Q_{s−1} − factor·km + gain before it ≥ k_min` (Q_{−1} = k0);
+//! - the cap rows `Q_s ≤ Σ_r cap_r·x_r` over segment s's routes: a route
+//!   never leaves with more than it would from a full battery, its gains
+//!   capped at `k_max` stop by stop (the potential alone would let a charge
+//!   early in a segment count in full however full the battery was);
+//! - subset-row cuts over three flexible events S (Jepsen et al.):
+//!   `Σ_r ⌊|r ∩ S| / 2⌋·x_r ≤ 1`, valid because the routes of a plan share
+//!   no event, so at most one of them visits two of S (`cuts.rs` separates
+//!   them; pricing pays their duals).
 //!
 //! Every plan is a point of it with the same f or less (the potential
 //! gain is at least the true gain), so its LP — and the Lagrangian bound
@@ -30,13 +38,17 @@ pub(crate) struct Layout {
     link: Vec<Vec<usize>>,
     up: Vec<usize>,
     arr: Vec<usize>,
+    /// The cap rows, when used.
+    cap: Option<Vec<usize>>,
+    /// The subset-row cuts: their events (bit set) and rows.
+    cuts: Vec<(u128, usize)>,
     /// Sense (−1 ≤, 0 =, +1 ≥) and right-hand side per row.
     sense: Vec<(i8, f64)>,
 }
 
 impl Layout {
-    /// The rows for these segments.
-    pub fn new(inst: &Instance, segs: &[Segment]) -> Layout {
+    /// The rows for these segments (`caps`: with the cap rows).
+    pub fn new(inst: &Instance, segs: &[Segment], caps: bool) -> Layout {
         let mut sense: Vec<(i8, f64)> = Vec::new();
         let mut add = |s: i8, rhs: f64| {
             sense.push((s, rhs));
@@ -74,12 +86,15 @@ impl Layout {
                 )
             })
             .collect();
+        let cap = caps.then(|| (0..segs.len()).map(|_| add(-1, 0.0)).collect());
         Layout {
             segs: segs.len(),
             cover,
             link,
             up,
             arr,
+            cap,
+            cuts: Vec::new(),
             sense,
         }
     }
@@ -101,6 +116,15 @@ impl Layout {
         let used = inst.factor * c.km;
         out.push((self.up[c.seg], used - c.gain_pre - c.gain_close));
         out.push((self.arr[c.seg], c.gain_pre - used));
+        if let Some(cap) = &self.cap {
+            out.push((cap[c.seg], -c.cap));
+        }
+        for &(set, row) in &self.cuts {
+            let hits = c.stops.iter().filter(|st| set >> st.ev & 1 == 1).count();
+            if hits >= 2 {
+                out.push((row, (hits / 2) as f64));
+            }
+        }
         // An ng-route may visit an event twice: one entry per row.
         out.sort_by_key(|&(r, _)| r);
         out.dedup_by(|b, a| {
@@ -114,12 +138,26 @@ impl Layout {
         out
     }
 
+    /// Adds the subset-row cut over the events of `set`.
+    pub fn add_cut(&mut self, set: u128) {
+        self.sense.push((-1, 1.0));
+        self.cuts.push((set, self.sense.len() - 1));
+    }
+
+    /// The cuts' event sets.
+    pub fn cut_sets(&self) -> impl Iterator<Item = u128> + '_ {
+        self.cuts.iter().map(|&(s, _)| s)
+    }
+
     /// The range columns Q_s: cost and coefficients.
     fn range_columns(&self, inst: &Instance) -> Vec<(f64, Vec<(usize, f64)>)> {
         let span = inst.kmax - inst.kmin;
         (0..self.segs)
             .map(|s| {
                 let mut co = vec![(self.up[s], 1.0)];
+                if let Some(cap) = &self.cap {
+                    co.push((cap[s], 1.0));
+                }
                 if s + 1 < self.segs {
                     co.push((self.up[s + 1], -1.0));
                     co.push((self.arr[s + 1], 1.0));
@@ -173,6 +211,16 @@ impl Layout {
             per_km: inst.weights.distance / inst.norm.distance_km - f * yu + f * ya,
             per_gain_pre: yu - ya,
             per_gain_close: yu,
+            per_cap: self.cap.as_ref().map_or(0.0, |c| y[c[s]]),
+            cuts: self
+                .cuts
+                .iter()
+                .filter_map(|&(set, r)| {
+                    // Duals from before a cut was added price it at 0.
+                    let v = y.get(r).copied().unwrap_or(0.0);
+                    (v < -1e-12).then_some((set, -v))
+                })
+                .collect(),
             per_visit,
             per_entry,
             per_exit,
@@ -184,7 +232,7 @@ impl Layout {
     pub fn lagrangian(&self, inst: &Instance, y: &[f64], mins: &[f64]) -> f64 {
         let mut b = Layout::offset(inst);
         for (r, &(_, rhs)) in self.sense.iter().enumerate().skip(self.segs) {
-            b += y[r] * rhs;
+            b += y.get(r).copied().unwrap_or(0.0) * rhs;
         }
         for (cost, co) in self.range_columns(inst) {
             let d = cost - co.iter().map(|&(r, a)| y[r] * a).sum::<f64>();

@@ -5,7 +5,13 @@
 //! Label A dominates B at the same node when it leaves no later, costs no
 //! more and remembers a subset: every extension of B is one of A's, no
 //! dearer (earlier departures only lengthen plugged time and never miss a
-//! window; gains have a cost ≤ 0). ng-routes include every elementary
+//! window; gains have a cost ≤ 0). The cap (the range left from a full
+//! battery, column.rs) is a resource too: its reward `per_cap·cap` is ≤ 0
+//! and extensions move it monotonically by at most what it differs by, so
+//! A must cost no more than B plus the reward B's larger cap can still
+//! earn. A subset-row cut is paid at every second visit among its events;
+//! A may still pay the cuts where it has seen an odd number and B has not,
+//! so their duals count against A too. ng-routes include every elementary
 //! route, so the minimum found is a lower bound on the minimum over true
 //! segment routes — what the Lagrangian bound needs.
 
@@ -13,7 +19,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use super::column::{close_step, flex_step, time_cost};
+use super::column::{cap_step, close_step, flex_step, time_cost};
 use super::segments::{Segment, exits, latest_arrival};
 use crate::eval::Stop;
 use crate::instance::{Instance, Secs};
@@ -27,12 +33,58 @@ pub(crate) struct Prices {
     pub per_gain_pre: f64,
     /// Per km of potential gain at the closer (≤ 0).
     pub per_gain_close: f64,
+    /// Per km of the route's cap (≤ 0: the cap row's dual).
+    pub per_cap: f64,
+    /// The subset-row cuts with a dual: events (bit set), and what a route
+    /// pays (≥ 0) per second visit among them.
+    pub cuts: Vec<(u128, f64)>,
     /// Per event visited (minus its cover dual), by event index.
     pub per_visit: Vec<f64>,
     /// Per entry exit (the opener's link duals).
     pub per_entry: Vec<f64>,
     /// Per exit of the closer (its link duals).
     pub per_exit: Vec<f64>,
+}
+
+/// The active subset-row cuts as bits: per event, the cuts it is in.
+pub(crate) struct CutBits {
+    ev: Vec<u128>,
+    pens: Vec<f64>,
+}
+
+impl CutBits {
+    /// The bits of `p`'s cuts (the first 128).
+    pub fn new(inst: &Instance, p: &Prices) -> CutBits {
+        let mut ev = vec![0u128; inst.n()];
+        for (k, &(set, _)) in p.cuts.iter().take(128).enumerate() {
+            for (e, m) in ev.iter_mut().enumerate() {
+                if set >> e & 1 == 1 {
+                    *m |= 1u128 << k;
+                }
+            }
+        }
+        let pens = p.cuts.iter().take(128).map(|&(_, v)| v).collect();
+        CutBits { ev, pens }
+    }
+
+    /// What the cuts of `bits` cost together.
+    #[inline]
+    pub fn owed(&self, mut bits: u128) -> f64 {
+        let mut v = 0.0;
+        while bits != 0 {
+            v += self.pens[bits.trailing_zeros() as usize];
+            bits &= bits - 1;
+        }
+        v
+    }
+
+    /// Visiting event `e` with `odd` (the cuts seen an odd number of
+    /// times): what it pays, and the new `odd`.
+    #[inline]
+    pub fn visit(&self, odd: u128, e: usize) -> (f64, u128) {
+        let hit = self.ev[e];
+        (self.owed(odd & hit), odd ^ hit)
+    }
 }
 
 /// What one pricing call found.
@@ -53,7 +105,10 @@ struct Label {
     node: u32,
     t: Secs,
     cost: f64,
+    cap: f64,
     mem: u128,
+    /// Per active cut (bit k of `Prices::cuts`), an odd number of its events seen.
+    odd: u128,
     parent: u32,
     charge: bool,
     entry: u16,
@@ -100,76 +155,93 @@ pub(crate) fn price(
     let mut exact = true;
     let closer_exits = seg.closer.map(|ev| exits(inst, ev));
     let eps = inst.weights.epsilon;
-    // Completes the partial route ending at `loc` (time t, cost c).
-    let mut complete = |arena: &[Label], idx: u32, loc: usize, t: Secs, c: f64, entry: u16| {
-        for &cl in &seg.closer_locs {
-            for charge in [false, true] {
-                if charge && (seg.closer.is_none() || !inst.can_charge(cl)) {
-                    continue;
-                }
-                let Some((a, km, gain)) = close_step(inst, seg.closer, t, loc, cl, charge) else {
-                    continue;
-                };
-                if a > horizon {
-                    continue;
-                }
-                let mut rc = c + p.per_km * km + time_cost(inst, seg, a);
-                if charge {
-                    rc += eps + p.per_gain_close * gain;
-                }
-                let stop = seg.closer.map(|ev| Stop {
-                    ev: ev as u32,
-                    loc: cl as u32,
-                    charge,
-                });
-                if let (Some(xs), Some(ev)) = (&closer_exits, seg.closer) {
-                    let sep = inst.windows[ev].kind == crate::instance::Kind::Separator;
-                    match xs
-                        .iter()
-                        .position(|x| x.loc == cl && (sep || x.charge == charge))
-                    {
-                        Some(k) => rc += p.per_exit.get(k).copied().unwrap_or(0.0),
-                        None => continue,
-                    }
-                }
-                min = min.min(rc);
-                let worst = routes.iter().map(|r| r.0).fold(f64::NEG_INFINITY, f64::max);
-                if routes.len() < keep || rc < worst {
-                    let mut flex = Vec::new();
-                    let mut i = idx;
-                    while i != ROOT {
-                        let l = arena[i as usize];
-                        let (e, loc) = nodes[l.node as usize];
-                        flex.push(Stop {
-                            ev: e as u32,
-                            loc: loc as u32,
-                            charge: l.charge,
-                        });
-                        i = l.parent;
-                    }
-                    flex.reverse();
-                    if routes.len() >= keep {
-                        if let Some(w) = routes
-                            .iter()
-                            .enumerate()
-                            .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
-                            .map(|(i, _)| i)
-                        {
-                            routes.swap_remove(w);
-                        }
-                    }
-                    routes.push((rc, entry as usize, flex, stop));
-                }
-            }
+    let pen = -p.per_cap.min(0.0);
+    // The reward a label of cap `b` can still earn over one of cap `a` (≥ 0;
+    // +∞ before its first charge: then its final cap may be any higher).
+    let slack = |b: f64, a: f64| {
+        if pen == 0.0 || b <= a {
+            0.0
+        } else if b.is_infinite() {
+            f64::INFINITY
+        } else {
+            pen * (b - a)
         }
     };
+    let sr = CutBits::new(inst, p);
+    let owed = |bits: u128| sr.owed(bits);
+    // Completes the partial route ending at `loc` (time t, cost c, cap b).
+    let mut complete =
+        |arena: &[Label], idx: u32, loc: usize, t: Secs, (c, b): (f64, f64), entry: u16| {
+            for &cl in &seg.closer_locs {
+                for charge in [false, true] {
+                    if charge && (seg.closer.is_none() || !inst.can_charge(cl)) {
+                        continue;
+                    }
+                    let Some((a, km, gain)) = close_step(inst, seg.closer, t, loc, cl, charge)
+                    else {
+                        continue;
+                    };
+                    if a > horizon {
+                        continue;
+                    }
+                    let cap = cap_step(inst, b, km, gain).min(inst.kmax);
+                    let mut rc = c + p.per_km * km + time_cost(inst, seg, a) + p.per_cap * cap;
+                    if charge {
+                        rc += eps + p.per_gain_close * gain;
+                    }
+                    let stop = seg.closer.map(|ev| Stop {
+                        ev: ev as u32,
+                        loc: cl as u32,
+                        charge,
+                    });
+                    if let (Some(xs), Some(ev)) = (&closer_exits, seg.closer) {
+                        let sep = inst.windows[ev].kind == crate::instance::Kind::Separator;
+                        match xs
+                            .iter()
+                            .position(|x| x.loc == cl && (sep || x.charge == charge))
+                        {
+                            Some(k) => rc += p.per_exit.get(k).copied().unwrap_or(0.0),
+                            None => continue,
+                        }
+                    }
+                    min = min.min(rc);
+                    let worst = routes.iter().map(|r| r.0).fold(f64::NEG_INFINITY, f64::max);
+                    if routes.len() < keep || rc < worst {
+                        let mut flex = Vec::new();
+                        let mut i = idx;
+                        while i != ROOT {
+                            let l = arena[i as usize];
+                            let (e, loc) = nodes[l.node as usize];
+                            flex.push(Stop {
+                                ev: e as u32,
+                                loc: loc as u32,
+                                charge: l.charge,
+                            });
+                            i = l.parent;
+                        }
+                        flex.reverse();
+                        if routes.len() >= keep {
+                            if let Some(w) = routes
+                                .iter()
+                                .enumerate()
+                                .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
+                                .map(|(i, _)| i)
+                            {
+                                routes.swap_remove(w);
+                            }
+                        }
+                        routes.push((rc, entry as usize, flex, stop));
+                    }
+                }
+            }
+        };
     // Extends from (loc, t, cost, mem) to every node; `parent` is the label index.
     let extend = |arena: &mut Vec<Label>,
                   at: &mut Vec<Vec<u32>>,
                   heap: &mut BinaryHeap<Reverse<(Secs, u32)>>,
-                  from: (usize, Secs, f64, u128, u32, u16)|
+                  from: (usize, Secs, f64, f64, (u128, u128), u32, u16)|
      -> bool {
-        let (loc, t, cost, mem, parent, entry) = from;
+        let (loc, t, cost, cap, (mem, odd), parent, entry) = from;
         for (j, &(e, l)) in nodes.iter().enumerate() {
             if mem >> e & 1 == 1 {
                 continue;
@@ -184,20 +256,30 @@ pub(crate) fn price(
                 if g + back[j] > latest {
                     continue;
                 }
+                let b = cap_step(inst, cap, km, gain);
                 let mut c = cost + p.per_km * km + p.per_visit[e];
                 if charge {
                     c += eps + p.per_gain_pre * gain;
                 }
                 let m = (mem & ng[e]) | (1u128 << e);
+                let (paid, odd) = sr.visit(odd, e);
+                c += paid;
                 if at[j].iter().any(|&o| {
                     let o = &arena[o as usize];
-                    o.alive && o.t <= g && o.cost <= c + 1e-12 && (heuristic || o.mem & !m == 0)
+                    o.alive
+                        && o.t <= g
+                        && o.cost + slack(b, o.cap) + owed(o.odd & !odd) <= c + 1e-12
+                        && (heuristic || o.mem & !m == 0)
                 }) {
                     continue;
                 }
                 for &o in &at[j] {
                     let o = &mut arena[o as usize];
-                    if o.alive && g <= o.t && c <= o.cost && (heuristic || m & !o.mem == 0) {
+                    if o.alive
+                        && g <= o.t
+                        && c + slack(o.cap, b) + owed(odd & !o.odd) <= o.cost
+                        && (heuristic || m & !o.mem == 0)
+                    {
                         o.alive = false;
                     }
                 }
@@ -213,7 +295,9 @@ pub(crate) fn price(
                     node: j as u32,
                     t: g,
                     cost: c,
+                    cap: b,
                     mem: m,
+                    odd,
                     parent,
                     charge,
                     entry,
@@ -227,12 +311,13 @@ pub(crate) fn price(
     };
     for (k, x) in seg.entries.iter().enumerate() {
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
-        complete(&arena, ROOT, x.loc, x.depart, c0, k as u16);
+        let cap = f64::INFINITY;
+        complete(&arena, ROOT, x.loc, x.depart, (c0, cap), k as u16);
         if !extend(
             &mut arena,
             &mut at,
             &mut heap,
-            (x.loc, x.depart, c0, 0, ROOT, k as u16),
+            (x.loc, x.depart, c0, cap, (0, 0), ROOT, k as u16),
         ) {
             exact = false;
         }
@@ -246,12 +331,12 @@ pub(crate) fn price(
             continue;
         }
         let loc = nodes[l.node as usize].1;
-        complete(&arena, idx, loc, l.t, l.cost, l.entry);
+        complete(&arena, idx, loc, l.t, (l.cost, l.cap), l.entry);
         if !extend(
             &mut arena,
             &mut at,
             &mut heap,
-            (loc, l.t, l.cost, l.mem, idx, l.entry),
+            (loc, l.t, l.cost, l.cap, (l.mem, l.odd), idx, l.entry),
         ) {
             exact = false;
         }
