@@ -281,3 +281,43 @@ fn the_master_never_values_a_plan_above_its_f() {
     assert!(plans >= 200, "{plans} plans");
     assert!(tighter > 0, "the cap rows never changed the master's value");
 }
+
+#[test]
+fn a_listing_within_part_of_the_gap_still_bounds_the_optimum() {
+    // From the worst sampled plan, with room for few routes per segment, the
+    // listing falls back to a quarter (a sixteenth) of the gap; the bound it
+    // gives must stay below the enumerated optimum.
+    let (mut bounded, mut proven) = (0, 0);
+    for seed in 0..40u64 {
+        let trip = tiny_trips::tiny(seed);
+        let inst = prepare(&trip).expect("compiles");
+        let (best, sample) = tiny_trips::enumerate(&inst, |_| true);
+        let Some((f, _)) = best else { continue };
+        let score = |r: &Vec<Stop>| evaluate(&inst, r).objective;
+        let Some(worst) = sample.iter().max_by(|a, b| score(a).total_cmp(&score(b))) else {
+            continue;
+        };
+        for room in [1, 3, 10] {
+            let opts = CgOptions {
+                enumerate: room,
+                ..CgOptions::default()
+            };
+            let cg = root(
+                &inst,
+                worst,
+                Some(score(worst)),
+                &opts,
+                &AtomicBool::new(false),
+            );
+            let Some(b) = cg.bound else { continue };
+            assert!(
+                b <= f + 1e-9,
+                "tiny {seed} room {room}: bound {b} above the optimum {f}"
+            );
+            bounded += 1;
+            proven += usize::from(cg.proven);
+        }
+    }
+    eprintln!("{bounded} bounds checked, {proven} proven");
+    assert!(bounded >= 60, "{bounded} bounds checked");
+}

@@ -18,6 +18,9 @@ use crate::instance::{Instance, NEVER_AFTER, Secs};
 /// Subset-row cuts at most (pricing keeps one bit per cut in a `u128`).
 const MAX_CUTS: usize = 128;
 
+/// Listings tried, each with a quarter of the previous gap.
+const LIST_ATTEMPTS: usize = 3;
+
 /// Integer master solves with no-good rows at most.
 const MAX_NOGOODS: usize = 30;
 
@@ -329,67 +332,94 @@ pub fn root(
     if super::proves(u, l) || opts.enumerate == 0 {
         return out;
     }
-    let mut complete = true;
+    // A better plan first (a smaller gap to list): the integer master over
+    // the generated routes.
+    let mut found: Option<(Vec<Stop>, Cost)> = None;
     let t = Instant::now();
-    // Every plan better than u uses in each segment a route within the gap.
-    for (s, seg) in work.iter().enumerate() {
-        let p = lay.prices(inst, &segs, s, &y);
-        let thr = mins[s] + (u - l) + tol;
-        match enumerate::routes(
-            inst,
-            seg,
-            &p,
-            horizons[s],
-            thr,
-            opts.enumerate
-                .min(MAX_INTEGER_COLUMNS.saturating_sub(out.enumerated))
-                .max(1),
-            opts.deadline,
-        ) {
-            Some(rs) => {
-                out.enumerated += rs.len();
-                for (entry, flex, close) in rs {
-                    if let Some(c) = column::build(inst, &segs, s, entry, &flex, close) {
-                        push(&mut cols, c);
-                    }
-                }
-            }
-            None => complete = false,
+    if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
+        if cost.feasible() && cost.objective < u {
+            found = Some((route, cost));
         }
+    }
+    out.secs[3] += t.elapsed().as_secs_f64();
+    let u = found.as_ref().map_or(u, |f| f.1.objective);
+    if super::proves(u, l) {
+        out.plan = found;
+        out.proven = true;
+        return out;
+    }
+    // Every plan of f below l + gap uses in each segment a route within the
+    // gap: the whole gap when the routes fit, else a quarter of it, and so on.
+    let t = Instant::now();
+    let mut gap = u - l;
+    let mut ceiling = None;
+    for _ in 0..LIST_ATTEMPTS {
+        if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
+            break;
+        }
+        let (mut listed, mut n) = (Vec::new(), 0);
+        let complete = work.iter().enumerate().all(|(s, seg)| {
+            let p = lay.prices(inst, &segs, s, &y);
+            let room = opts
+                .enumerate
+                .min(MAX_INTEGER_COLUMNS.saturating_sub(n))
+                .max(1);
+            let thr = mins[s] + gap + tol;
+            let Some(rs) = enumerate::routes(inst, seg, &p, horizons[s], thr, room, opts.deadline)
+            else {
+                return false;
+            };
+            n += rs.len();
+            let built = rs.into_iter().filter_map(|(entry, flex, close)| {
+                column::build(inst, &segs, s, entry, &flex, close)
+            });
+            listed.extend(built);
+            true
+        });
+        if complete {
+            out.enumerated = n;
+            for c in listed {
+                push(&mut cols, c);
+            }
+            ceiling = Some(l + gap);
+            break;
+        }
+        gap /= 4.0;
     }
     out.secs[2] += t.elapsed().as_secs_f64();
     out.columns = cols.len();
-    if !complete {
+    let Some(ceiling) = ceiling else {
         out.note = Some(format!(
-            "more routes within the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
+            "more routes within a sixteenth of the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
             opts.enumerate
         ));
+        out.plan = found;
         return out;
-    }
+    };
     // The integer master over all of them, excluding combinations whose
     // true value (the evaluator's) is above the master's.
     let mut nogoods: Vec<Vec<usize>> = Vec::new();
-    let mut found: Option<(Vec<Stop>, Cost)> = None;
     for _ in 0..MAX_NOGOODS {
         if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
-            return out;
+            break;
         }
         let t = Instant::now();
         let plan = integer_plan(inst, &lay, &cols, left(opts), &nogoods);
         out.secs[3] += t.elapsed().as_secs_f64();
         let Some((route, cost, z, picked)) = plan else {
-            return out;
+            break;
         };
         let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
         if cost.feasible() && cost.objective < best_f {
             found = Some((route, cost));
         }
         let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
-        // Plans better than u are all in the master; excluded ones were evaluated.
-        let b = z.min(best_f);
+        // Plans of f below the ceiling are all in the master (z bounds them);
+        // excluded combinations were evaluated (best_f bounds them).
+        let b = z.min(best_f).min(ceiling);
         out.bound = Some(out.bound.map_or(b, |o| o.max(b - 1e-9 * b.abs().max(1.0))));
-        if super::proves(best_f, z) {
-            out.bound = Some(best_f.min(z.max(out.bound.unwrap_or(z))));
+        if super::proves(best_f, z.min(ceiling)) {
+            out.bound = Some(best_f.min(z.min(ceiling).max(out.bound.unwrap_or(z))));
             out.proven = true;
             break;
         }
