@@ -15,6 +15,7 @@ mod column;
 mod cuts;
 mod enumerate;
 mod master;
+mod options;
 mod pricing;
 mod segments;
 

@@ -10,6 +10,7 @@ use super::column::{self, Column};
 use super::cuts;
 use super::enumerate;
 use super::master::{self, Layout};
+pub use super::options::{CgOptions, CgOutcome};
 use super::pricing::{self, neighbourhoods};
 use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop, evaluate};
@@ -28,94 +29,6 @@ const MAX_NOGOODS: usize = 30;
 /// than 15 s on 63,000 listed routes of a 30-event trip; the restricted MIP
 /// is then the better use of the time).
 const MAX_INTEGER_COLUMNS: usize = 20_000;
-
-/// Limits of the root column generation (all deterministic but the deadline).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CgOptions {
-    /// Routes listed per segment at most when closing the gap (0: no listing).
-    pub enumerate: usize,
-    /// Rounds (master LP + pricing of every segment) at most.
-    pub max_rounds: usize,
-    /// Labels per exact pricing call at most; a segment whose call stops
-    /// there takes the weaker bound of the (node, time bucket) relaxation.
-    pub max_labels: usize,
-    /// Labels per heuristic pricing call at most (columns only).
-    pub heuristic_labels: usize,
-    /// ng neighbourhood size (128 and more: elementary routes only).
-    pub ng: usize,
-    /// The smaller neighbourhood a segment is priced with again when its
-    /// exact pricing stops at the label limit (0: none).
-    pub ng_fallback: usize,
-    /// Routes added per segment and round at most.
-    pub keep: usize,
-    /// Stop here (the bound so far stays valid).
-    pub deadline: Option<Instant>,
-    /// The master's cap rows (docs/mip.md, "Day routes"); off only to
-    /// measure what they add.
-    pub caps: bool,
-    /// Rounds of subset-row cut separation at most (0: no cuts).
-    pub cut_rounds: usize,
-    /// Cuts added per separation round at most.
-    pub cuts_per_round: usize,
-}
-
-impl Default for CgOptions {
-    fn default() -> Self {
-        CgOptions {
-            enumerate: 200_000,
-            max_rounds: 400,
-            max_labels: 400_000,
-            heuristic_labels: 40_000,
-            ng: 128,
-            ng_fallback: 8,
-            keep: 20,
-            deadline: None,
-            caps: true,
-            cut_rounds: 0,
-            cuts_per_round: 16,
-        }
-    }
-}
-
-/// What the root column generation found.
-#[derive(Debug, Clone, Default)]
-pub struct CgOutcome {
-    /// A proven lower bound on f (`None`: no pricing round ran to the end).
-    pub bound: Option<f64>,
-    /// The last restricted master LP value.
-    pub lp: Option<f64>,
-    /// No route of negative reduced cost is left (the LP bound is reached).
-    pub converged: bool,
-    /// Rounds run.
-    pub rounds: usize,
-    /// Columns generated (the warm start's included).
-    pub columns: usize,
-    /// Labels created in all pricing calls.
-    pub labels: usize,
-    /// The best plan the integer master over the columns gave (evaluated).
-    pub plan: Option<(Vec<Stop>, Cost)>,
-    /// Routes listed within the gap.
-    pub enumerated: usize,
-    /// The bound proves the best plan (the warm start's or `plan`) optimal.
-    pub proven: bool,
-    /// The master's value of the warm start's plan alone (at most its f:
-    /// the gap between the two is what the master's battery relaxation
-    /// leaves out of that plan).
-    pub warm_master: Option<f64>,
-    /// Subset-row cuts added.
-    pub cuts: usize,
-    /// Why no bound could be computed, if so.
-    pub note: Option<String>,
-    /// Seconds in the master LPs, pricing, listing and integer masters.
-    pub secs: [f64; 4],
-    /// Per segment, the flexible (event, location) nodes a plan better than
-    /// `upper` can visit there (reduced-cost elimination with the best
-    /// round's duals); `None` without an upper bound or an exact round.
-    pub allowed: Option<Vec<Vec<(usize, usize)>>>,
-    /// Per segment, drives between two allowed nodes that no plan better
-    /// than `upper` takes there.
-    pub banned: Vec<Vec<crate::solve::mip::Drive>>,
-}
 
 /// Root column generation from the plan `warm` (its objective `upper`
 /// when feasible), stopped by `opts` or `cancel`.
