@@ -7,12 +7,20 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use super::column::{self, Column};
+use super::cuts;
 use super::enumerate;
 use super::master::{self, Layout};
+pub use super::options::{CgOptions, CgOutcome};
 use super::pricing::{self, neighbourhoods};
 use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::{Instance, NEVER_AFTER, Secs};
+
+/// Subset-row cuts at most (pricing keeps one bit per cut in a `u128`).
+const MAX_CUTS: usize = 128;
+
+/// Listings tried, each with a quarter of the previous gap.
+const LIST_ATTEMPTS: usize = 3;
 
 /// Integer master solves with no-good rows at most.
 const MAX_NOGOODS: usize = 30;
@@ -21,74 +29,6 @@ const MAX_NOGOODS: usize = 30;
 /// than 15 s on 63,000 listed routes of a 30-event trip; the restricted MIP
 /// is then the better use of the time).
 const MAX_INTEGER_COLUMNS: usize = 20_000;
-
-/// Limits of the root column generation (all deterministic but the deadline).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CgOptions {
-    /// Routes listed per segment at most when closing the gap (0: no listing).
-    pub enumerate: usize,
-    /// Rounds (master LP + pricing of every segment) at most.
-    pub max_rounds: usize,
-    /// Labels per exact pricing call at most; a segment whose call stops
-    /// there takes the weaker bound of the (node, time bucket) relaxation.
-    pub max_labels: usize,
-    /// Labels per heuristic pricing call at most (columns only).
-    pub heuristic_labels: usize,
-    /// ng neighbourhood size.
-    pub ng: usize,
-    /// Routes added per segment and round at most.
-    pub keep: usize,
-    /// Stop here (the bound so far stays valid).
-    pub deadline: Option<Instant>,
-}
-
-impl Default for CgOptions {
-    fn default() -> Self {
-        CgOptions {
-            enumerate: 200_000,
-            max_rounds: 400,
-            max_labels: 400_000,
-            heuristic_labels: 40_000,
-            ng: 8,
-            keep: 20,
-            deadline: None,
-        }
-    }
-}
-
-/// What the root column generation found.
-#[derive(Debug, Clone, Default)]
-pub struct CgOutcome {
-    /// A proven lower bound on f (`None`: no pricing round ran to the end).
-    pub bound: Option<f64>,
-    /// The last restricted master LP value.
-    pub lp: Option<f64>,
-    /// No route of negative reduced cost is left (the LP bound is reached).
-    pub converged: bool,
-    /// Rounds run.
-    pub rounds: usize,
-    /// Columns generated (the warm start's included).
-    pub columns: usize,
-    /// Labels created in all pricing calls.
-    pub labels: usize,
-    /// The best plan the integer master over the columns gave (evaluated).
-    pub plan: Option<(Vec<Stop>, Cost)>,
-    /// Routes listed within the gap.
-    pub enumerated: usize,
-    /// The bound proves the best plan (the warm start's or `plan`) optimal.
-    pub proven: bool,
-    /// Why no bound could be computed, if so.
-    pub note: Option<String>,
-    /// Seconds in the master LPs, pricing, listing and integer masters.
-    pub secs: [f64; 4],
-    /// Per segment, the flexible (event, location) nodes a plan better than
-    /// `upper` can visit there (reduced-cost elimination with the best
-    /// round's duals); `None` without an upper bound or an exact round.
-    pub allowed: Option<Vec<Vec<(usize, usize)>>>,
-    /// Per segment, drives between two allowed nodes that no plan better
-    /// than `upper` takes there.
-    pub banned: Vec<Vec<crate::solve::mip::Drive>>,
-}
 
 /// Root column generation from the plan `warm` (its objective `upper`
 /// when feasible), stopped by `opts` or `cancel`.
@@ -105,8 +45,10 @@ pub fn root(
         return out;
     }
     let segs = segments::segments(inst);
-    let lay = Layout::new(inst, &segs);
+    let mut lay = Layout::new(inst, &segs, opts.caps);
+    let mut cut_rounds = 0;
     let ng = neighbourhoods(inst, opts.ng);
+    let ng_small = (opts.ng_fallback > 0).then(|| neighbourhoods(inst, opts.ng_fallback));
     let (horizons, capped) = horizons(inst, &segs, upper);
     let mut cols: Vec<Column> = Vec::new();
     let mut seen: HashSet<(usize, usize, Vec<Stop>)> = HashSet::new();
@@ -122,6 +64,9 @@ pub fn root(
         for c in split {
             push(&mut cols, c);
         }
+        out.warm_master = master::solve(inst, &lay, &cols, false, 1e9, &[])
+            .filter(|m| !m.artificial)
+            .map(|m| m.value);
     }
     let left = |opts: &CgOptions| {
         opts.deadline.map_or(1e9, |d| {
@@ -157,21 +102,34 @@ pub fn root(
         let t = Instant::now();
         for s in 0..segs.len() {
             let p = lay.prices(inst, &segs, s, &lp.duals);
-            let priced = pricing::price(
-                inst,
-                &work[s],
-                &p,
-                &ng,
-                horizons[s],
-                opts.keep,
-                if heuristic {
-                    opts.heuristic_labels
-                } else {
-                    opts.max_labels
-                },
-                opts.deadline,
-                heuristic,
-            );
+            let labels = if heuristic {
+                opts.heuristic_labels
+            } else {
+                opts.max_labels
+            };
+            let run = |ng: &[u128]| {
+                let (seg, h) = (&work[s], horizons[s]);
+                pricing::price(
+                    inst,
+                    seg,
+                    &p,
+                    ng,
+                    h,
+                    opts.keep,
+                    labels,
+                    opts.deadline,
+                    heuristic,
+                )
+            };
+            let mut priced = run(&ng);
+            // Elementary pricing stopped: the ng-route relaxation, weaker
+            // but often within the limit, still gives this segment's bound.
+            if let (false, false, Some(small)) = (heuristic, priced.exact, &ng_small) {
+                out.labels += priced.labels;
+                let first = std::mem::take(&mut priced.routes);
+                priced = run(small);
+                priced.routes.extend(first);
+            }
             out.labels += priced.labels;
             exact &= priced.exact;
             if !priced.exact {
@@ -248,6 +206,20 @@ pub fn root(
         }
         out.secs[2] += t.elapsed().as_secs_f64();
         if added == 0 {
+            // The LP is optimal over all routes: cut it off, or stop.
+            if exact && cut_rounds < opts.cut_rounds && out.cuts < MAX_CUTS {
+                let have: Vec<u128> = lay.cut_sets().collect();
+                let room = opts.cuts_per_round.min(MAX_CUTS - out.cuts);
+                let new = cuts::separate(inst, &cols, &lp.x, &have, room);
+                if !new.is_empty() {
+                    cut_rounds += 1;
+                    out.cuts += new.len();
+                    for set in new {
+                        lay.add_cut(set);
+                    }
+                    continue;
+                }
+            }
             out.converged = exact;
             break;
         }
@@ -273,67 +245,94 @@ pub fn root(
     if super::proves(u, l) || opts.enumerate == 0 {
         return out;
     }
-    let mut complete = true;
+    // A better plan first (a smaller gap to list): the integer master over
+    // the generated routes.
+    let mut found: Option<(Vec<Stop>, Cost)> = None;
     let t = Instant::now();
-    // Every plan better than u uses in each segment a route within the gap.
-    for (s, seg) in work.iter().enumerate() {
-        let p = lay.prices(inst, &segs, s, &y);
-        let thr = mins[s] + (u - l) + tol;
-        match enumerate::routes(
-            inst,
-            seg,
-            &p,
-            horizons[s],
-            thr,
-            opts.enumerate
-                .min(MAX_INTEGER_COLUMNS.saturating_sub(out.enumerated))
-                .max(1),
-            opts.deadline,
-        ) {
-            Some(rs) => {
-                out.enumerated += rs.len();
-                for (entry, flex, close) in rs {
-                    if let Some(c) = column::build(inst, &segs, s, entry, &flex, close) {
-                        push(&mut cols, c);
-                    }
-                }
-            }
-            None => complete = false,
+    if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
+        if cost.feasible() && cost.objective < u {
+            found = Some((route, cost));
         }
+    }
+    out.secs[3] += t.elapsed().as_secs_f64();
+    let u = found.as_ref().map_or(u, |f| f.1.objective);
+    if super::proves(u, l) {
+        out.plan = found;
+        out.proven = true;
+        return out;
+    }
+    // Every plan of f below l + gap uses in each segment a route within the
+    // gap: the whole gap when the routes fit, else a quarter of it, and so on.
+    let t = Instant::now();
+    let mut gap = u - l;
+    let mut ceiling = None;
+    for _ in 0..LIST_ATTEMPTS {
+        if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
+            break;
+        }
+        let (mut listed, mut n) = (Vec::new(), 0);
+        let complete = work.iter().enumerate().all(|(s, seg)| {
+            let p = lay.prices(inst, &segs, s, &y);
+            let room = opts
+                .enumerate
+                .min(MAX_INTEGER_COLUMNS.saturating_sub(n))
+                .max(1);
+            let thr = mins[s] + gap + tol;
+            let Some(rs) = enumerate::routes(inst, seg, &p, horizons[s], thr, room, opts.deadline)
+            else {
+                return false;
+            };
+            n += rs.len();
+            let built = rs.into_iter().filter_map(|(entry, flex, close)| {
+                column::build(inst, &segs, s, entry, &flex, close)
+            });
+            listed.extend(built);
+            true
+        });
+        if complete {
+            out.enumerated = n;
+            for c in listed {
+                push(&mut cols, c);
+            }
+            ceiling = Some(l + gap);
+            break;
+        }
+        gap /= 4.0;
     }
     out.secs[2] += t.elapsed().as_secs_f64();
     out.columns = cols.len();
-    if !complete {
+    let Some(ceiling) = ceiling else {
         out.note = Some(format!(
-            "more routes within the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
+            "more routes within a sixteenth of the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
             opts.enumerate
         ));
+        out.plan = found;
         return out;
-    }
+    };
     // The integer master over all of them, excluding combinations whose
     // true value (the evaluator's) is above the master's.
     let mut nogoods: Vec<Vec<usize>> = Vec::new();
-    let mut found: Option<(Vec<Stop>, Cost)> = None;
     for _ in 0..MAX_NOGOODS {
         if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
-            return out;
+            break;
         }
         let t = Instant::now();
         let plan = integer_plan(inst, &lay, &cols, left(opts), &nogoods);
         out.secs[3] += t.elapsed().as_secs_f64();
         let Some((route, cost, z, picked)) = plan else {
-            return out;
+            break;
         };
         let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
         if cost.feasible() && cost.objective < best_f {
             found = Some((route, cost));
         }
         let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
-        // Plans better than u are all in the master; excluded ones were evaluated.
-        let b = z.min(best_f);
+        // Plans of f below the ceiling are all in the master (z bounds them);
+        // excluded combinations were evaluated (best_f bounds them).
+        let b = z.min(best_f).min(ceiling);
         out.bound = Some(out.bound.map_or(b, |o| o.max(b - 1e-9 * b.abs().max(1.0))));
-        if super::proves(best_f, z) {
-            out.bound = Some(best_f.min(z.max(out.bound.unwrap_or(z))));
+        if super::proves(best_f, z.min(ceiling)) {
+            out.bound = Some(best_f.min(z.min(ceiling).max(out.bound.unwrap_or(z))));
             out.proven = true;
             break;
         }
