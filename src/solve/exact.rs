@@ -42,6 +42,9 @@ pub fn proves(objective: f64, bound: f64) -> bool {
     objective - bound <= PROVEN_GAP * objective.abs().max(1e-9)
 }
 
+/// Elementary pricing up to this many events (see [`Exact::elementary_max_events`]).
+pub const ELEMENTARY_MAX_EVENTS: usize = 30;
+
 /// The exact solver: root column generation, then the MIP.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Exact {
@@ -53,6 +56,11 @@ pub struct Exact {
     pub tabu_share: f64,
     /// Tabu iterations on the warm start without a time limit.
     pub tabu_iterations: u64,
+    /// Pricing is elementary (`cg.ng`) up to this many events and uses
+    /// ng-routes of `cg.ng_fallback` events beyond (docs/mip.md: at 30
+    /// events elementary pricing halved the gap at the limit, at 45 and 60 its
+    /// labelling stopped at the label limit on most trips and left no bound).
+    pub elementary_max_events: usize,
 }
 
 impl Default for Exact {
@@ -62,6 +70,7 @@ impl Default for Exact {
             cg_share: 0.6,
             tabu_share: 0.1,
             tabu_iterations: 200,
+            elementary_max_events: ELEMENTARY_MAX_EVENTS,
         }
     }
 }
@@ -109,6 +118,9 @@ impl Solver for Exact {
             name: "exact: column generation".into(),
         });
         let mut opts = self.cg;
+        if inst.n() > self.elementary_max_events && opts.ng_fallback > 0 {
+            opts.ng = opts.ng.min(opts.ng_fallback);
+        }
         opts.deadline = ctx
             .time_left()
             .map(|l| Instant::now() + l.mul_f64(self.cg_share.clamp(0.0, 1.0)));
