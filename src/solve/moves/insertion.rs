@@ -19,12 +19,18 @@ pub struct Slot {
 /// Positions where event `ev` keeps the fixed order, inclusive (all of
 /// `0..=len` for a flexible event).
 pub fn allowed_positions(s: &Search, ev: usize) -> (usize, usize) {
+    allowed_positions_in(s, s.route(), ev)
+}
+
+/// [`allowed_positions`] in another route of the same instance (one being
+/// built from `s`'s).
+pub fn allowed_positions_in(s: &Search, route: &[Stop], ev: usize) -> (usize, usize) {
     let Some(r) = s.skeleton_rank(ev) else {
-        return (0, s.len());
+        return (0, route.len());
     };
     let mut lo = 0;
-    let mut hi = s.len();
-    for (i, st) in s.route().iter().enumerate() {
+    let mut hi = route.len();
+    for (i, st) in route.iter().enumerate() {
         match s.skeleton_rank(st.ev as usize) {
             Some(q) if q < r => lo = i + 1,
             Some(q) if q > r => {
