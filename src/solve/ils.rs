@@ -87,6 +87,12 @@ impl Solver for Ils {
 /// The time-warp penalty at the start, in minutes of driving per minute late.
 const START_PENALTY: f64 = 10.0;
 
+/// On trips of several days the repair's places are beside this many times
+/// the granular neighbours (docs/heuristics.md: at N = 120 q_lb 99.28 →
+/// 99.79 %; on one-day TSPTW sets twice the places cost more than they
+/// found, Ohlmann-Thomas 0.213 → 0.311 % at 1 s).
+const MULTI_DAY_REPAIR: usize = 2;
+
 /// Penalty updates happen after this many local optima.
 const PENALTY_WINDOW: u32 = 50;
 
@@ -110,12 +116,13 @@ fn minute_cost(inst: &Instance, route: &[Stop]) -> f64 {
 
 /// Takes out a random flexible stop and up to `most − 1` of its neighbours
 /// and puts each back at its cheapest place under `lambda` among the places
-/// next to its granular neighbours and its old place (PyVRP's greedy
+/// next to its `near` neighbours, beside the skeleton and its old place (PyVRP's greedy
 /// repair: O(k) places, not O(n)); the events moved and the stops next to
 /// their new places.
 fn perturb<R: Rng>(
     s: &mut Sums,
     neigh: &[Vec<u32>],
+    near: &[Vec<u32>],
     most: usize,
     lambda: f64,
     rng: &mut R,
@@ -141,7 +148,7 @@ fn perturb<R: Rng>(
     for (old, was) in taken {
         places.clear();
         places.push(was.min(s.len()));
-        for &nb in &neigh[old.ev as usize] {
+        for &nb in &near[old.ev as usize] {
             let q = s.pos(nb as usize);
             if q < s.len() {
                 places.extend([q, q + 1]);
@@ -236,6 +243,14 @@ impl Ils {
         let cost = super::moves::settle(inst, &mut route, &mut scratch);
         let mut tracker = Tracker::new(ctx, route.clone(), cost);
         let neigh = granular::neighbours(inst, &route, p.neighbours.max(1));
+        // Over several days a stop's best place is often beside events
+        // further away than its k nearest (in another day): the repair
+        // looks beside twice as many there.
+        let near = if inst.days > 1 {
+            granular::neighbours(inst, &route, MULTI_DAY_REPAIR * p.neighbours.max(1))
+        } else {
+            neigh.clone()
+        };
         let base = minute_cost(inst, &route);
         // Start strict (ten minutes of driving per minute late): from a
         // feasible start the search first shortens the plan on time; the
@@ -280,7 +295,7 @@ impl Ils {
             if sums.route() != current.as_slice() {
                 sums.replace(current.clone());
             }
-            let moved = perturb(&mut sums, &neigh, p.max_perturb, lambda, &mut ctx.rng);
+            let moved = perturb(&mut sums, &neigh, &near, p.max_perturb, lambda, &mut ctx.rng);
             descend(
                 &mut sums,
                 &neigh,
