@@ -295,7 +295,14 @@ impl Ils {
             if sums.route() != current.as_slice() {
                 sums.replace(current.clone());
             }
-            let moved = perturb(&mut sums, &neigh, &near, p.max_perturb, lambda, &mut ctx.rng);
+            let moved = perturb(
+                &mut sums,
+                &neigh,
+                &near,
+                p.max_perturb,
+                lambda,
+                &mut ctx.rng,
+            );
             descend(
                 &mut sums,
                 &neigh,
