@@ -10,7 +10,7 @@ use evplan::bench::generate::{GenParams, generate};
 use evplan::eval::{PlanMeta, Stop, evaluate, to_plan};
 use evplan::instance::Instance;
 use evplan::model::Trip;
-use evplan::solve::exact::{CgOptions, Exact, root};
+use evplan::solve::exact::{CgOptions, Exact, branch_and_price, root};
 use evplan::solve::mip::{Drive, Mip};
 use evplan::solve::{Context, NoProgress, Solution, Solver, StopRule, bfd, prepare};
 use evplan::verify::verify;
@@ -87,7 +87,7 @@ fn the_bound_never_exceeds_the_enumerated_optimum_on_tiny_trips() {
 
 #[test]
 fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
-    let (mut tight, mut cuts, mut raised) = (0, 0, 0);
+    let (mut tight, mut cuts, mut raised, mut by_tree) = (0, 0, 0, 0);
     for (k, events) in [8usize, 10, 12, 14].into_iter().enumerate() {
         for seed in 0..3u64 {
             let trip = generate(&GenParams::new(events, 0, 700 + 10 * k as u64 + seed));
@@ -139,13 +139,37 @@ fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
                 "{what}"
             );
             verified(&trip, &inst, &s, &what);
+            // Branch-and-price alone (no listing): never above the optimum,
+            // and the optimum where its tree closes.
+            let opts = CgOptions {
+                enumerate: 0,
+                max_nodes: 300,
+                ..CgOptions::default()
+            };
+            let warm = bfd::bfd_route(&inst);
+            let bp = branch_and_price(&inst, &warm, None, &opts, &AtomicBool::new(false));
+            let bb = bp.bound.unwrap_or(f64::NEG_INFINITY);
+            assert!(
+                bb <= f + 1e-9,
+                "{what}: tree bound {bb} above the optimum {f}"
+            );
+            if bp.proven {
+                let got = bp.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
+                assert!(
+                    (got - f).abs() <= 1e-6 * f.abs().max(1e-3),
+                    "{what}: tree {got}"
+                );
+                by_tree += 1;
+            }
             eprintln!(
-                "{what}: f {f:.6} bound {b:.6} rounds {} cols {}",
-                cg.rounds, cg.columns
+                "{what}: f {f:.6} bound {b:.6} rounds {} cols {} tree {:?} proven {}",
+                cg.rounds, cg.columns, bp.tree, bp.proven
             );
         }
     }
     eprintln!("{cuts} subset-row cuts; they raised the root bound on {raised} of 12 trips");
+    eprintln!("branch-and-price alone proved {by_tree} of 12");
+    assert!(by_tree >= 9, "branch-and-price proved {by_tree} of 12");
     assert!(
         tight >= 6,
         "the bound was within 2 % on {tight} of 12 trips"
@@ -320,4 +344,53 @@ fn a_listing_within_part_of_the_gap_still_bounds_the_optimum() {
     }
     eprintln!("{bounded} bounds checked, {proven} proven");
     assert!(bounded >= 60, "{bounded} bounds checked");
+}
+
+/// Branch-and-price alone (no listing, no MIP): from the BFD plan it finds
+/// the enumerated optimum of the tiny trips and proves it where its tree
+/// closes; its bound is never above the optimum.
+#[test]
+fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
+    let (mut feasible, mut closed, mut branched) = (0, 0, 0);
+    for seed in 0..40u64 {
+        let trip = tiny_trips::tiny(seed);
+        let inst = prepare(&trip).expect("compiles");
+        let (best, _) = tiny_trips::enumerate(&inst, |_| true);
+        let Some((f, _)) = best else { continue };
+        feasible += 1;
+        let what = format!("tiny {seed}");
+        let warm = bfd::bfd_route(&inst);
+        let cost = evaluate(&inst, &warm);
+        let upper = cost.feasible().then_some(cost.objective);
+        let opts = CgOptions {
+            enumerate: 0,
+            max_nodes: 500,
+            ..CgOptions::default()
+        };
+        let out = branch_and_price(&inst, &warm, upper, &opts, &AtomicBool::new(false));
+        let b = out
+            .bound
+            .unwrap_or_else(|| panic!("{what}: no bound: {:?}", out.note));
+        assert!(b <= f + 1e-9, "{what}: bound {b} above the optimum {f}");
+        let found = out
+            .plan
+            .as_ref()
+            .map_or(upper.unwrap_or(f64::INFINITY), |p| p.1.objective);
+        assert!(found >= f - 1e-9, "{what}: a plan below the optimum");
+        if let Some((route, c)) = &out.plan {
+            assert_eq!(evaluate(&inst, route).objective, c.objective, "{what}");
+        }
+        branched += usize::from(out.tree.0 > 0);
+        if out.proven {
+            closed += 1;
+            assert!(
+                (found - f).abs() <= 1e-6 * f.abs().max(1e-3),
+                "{what}: proven {found} but the optimum is {f}"
+            );
+        }
+    }
+    eprintln!("{feasible} feasible, {closed} proven by branch-and-price, {branched} branched");
+    assert!(feasible >= 20, "{feasible} feasible");
+    assert!(branched >= 1, "no trip needed branching");
+    assert!(10 * closed >= 9 * feasible, "{closed} of {feasible} proven");
 }

@@ -10,6 +10,7 @@
 // Index loops over per-node arrays in step read clearer than zips here.
 #![allow(clippy::needless_range_loop, clippy::collapsible_if)]
 
+mod branch;
 mod cg;
 mod column;
 mod cuts;
@@ -22,6 +23,7 @@ mod segments;
 use std::collections::HashSet;
 use std::time::Instant;
 
+pub use branch::solve as branch_and_price;
 pub use cg::{CgOptions, CgOutcome, root};
 
 use super::mip::{Drive, MipOptions, MipStatus, solve_exact, solve_exact_within};
@@ -50,8 +52,11 @@ pub const ELEMENTARY_MAX_EVENTS: usize = 30;
 pub struct Exact {
     /// Limits of the column generation (its deadline is set per solve).
     pub cg: CgOptions,
-    /// Share of the time limit the column generation may use.
+    /// Share of the time limit the root's column generation may use.
     pub cg_share: f64,
+    /// Share of the time limit the root and the branch-and-price tree may
+    /// use together (the MIP gets the rest).
+    pub tree_share: f64,
     /// Share of the time limit tabu search improves the warm start first.
     pub tabu_share: f64,
     /// Tabu iterations on the warm start without a time limit.
@@ -68,6 +73,7 @@ impl Default for Exact {
         Exact {
             cg: CgOptions::default(),
             cg_share: 0.6,
+            tree_share: 0.6,
             tabu_share: 0.1,
             tabu_iterations: 200,
             elementary_max_events: ELEMENTARY_MAX_EVENTS,
@@ -121,11 +127,14 @@ impl Solver for Exact {
         if inst.n() > self.elementary_max_events && opts.ng_fallback > 0 {
             opts.ng = opts.ng.min(opts.ng_fallback);
         }
-        opts.deadline = ctx
-            .time_left()
-            .map(|l| Instant::now() + l.mul_f64(self.cg_share.clamp(0.0, 1.0)));
+        let share = |x: f64| {
+            ctx.time_left()
+                .map(|l| Instant::now() + l.mul_f64(x.clamp(0.0, 1.0)))
+        };
+        opts.deadline = share(self.cg_share);
+        opts.tree_deadline = share(self.tree_share.max(self.cg_share));
         let upper = best.1.feasible().then_some(best.1.objective);
-        let cg = root(inst, &warm, upper, &opts, &ctx.cancel);
+        let cg = branch::solve(inst, &warm, upper, &opts, &ctx.cancel);
         if let Some((route, cost)) = &cg.plan {
             if !best.1.feasible() || cost.objective < best.1.objective {
                 best = (route.clone(), *cost);
@@ -267,6 +276,10 @@ fn cg_stats(cg: &CgOutcome) -> Vec<(String, String)> {
         ("cg_converged".to_string(), cg.converged.to_string()),
         ("cg_enumerated".to_string(), cg.enumerated.to_string()),
         ("cg_cuts".to_string(), cg.cuts.to_string()),
+        (
+            "bp_nodes".to_string(),
+            format!("{} solved, {} open", cg.tree.0, cg.tree.1),
+        ),
         (
             "cg_secs".to_string(),
             format!(

@@ -7,7 +7,7 @@
 
 mod params;
 
-use super::{Solver, bfd, exact, mip};
+use super::{Solver, bfd, mip};
 
 /// A solver ready to run on any thread.
 pub type Built = Box<dyn Solver + Send + Sync>;
@@ -93,9 +93,9 @@ pub const SOLVERS: &[Entry] = &[
     Entry {
         name: "exact",
         label: "exact",
-        about: "column generation over day routes for the bound, then the MIP",
-        params: &[],
-        build: |p| params::build_plain(p, Box::new(exact::Exact::default())),
+        about: "branch-and-price over day routes for the bound, then the MIP",
+        params: &["share", "nodes"],
+        build: params::build_exact,
     },
     Entry {
         name: "tabu",

@@ -39,17 +39,35 @@ pub fn root(
     opts: &CgOptions,
     cancel: &AtomicBool,
 ) -> CgOutcome {
-    let mut out = CgOutcome::default();
     if let Some(why) = segments::decline(inst) {
-        out.note = Some(format!("declined: {why}"));
-        return out;
+        return CgOutcome {
+            note: Some(format!("declined: {why}")),
+            ..CgOutcome::default()
+        };
     }
     let segs = segments::segments(inst);
-    let mut lay = Layout::new(inst, &segs, opts.caps);
+    node(inst, &segs, Vec::new(), warm, upper, opts, cancel)
+}
+
+/// Column generation over the segments `segs` (those of the trip, or
+/// restricted by branching), from the columns `seed` (they must fit
+/// `segs`) and those of the plan `warm` that fit; then, when it converges,
+/// the integer master and the listing within the gap.
+pub(crate) fn node(
+    inst: &Instance,
+    segs: &[Segment],
+    seed: Vec<Column>,
+    warm: &[Stop],
+    upper: Option<f64>,
+    opts: &CgOptions,
+    cancel: &AtomicBool,
+) -> CgOutcome {
+    let mut out = CgOutcome::default();
+    let mut lay = Layout::new(inst, segs, opts.caps);
     let mut cut_rounds = 0;
     let ng = neighbourhoods(inst, opts.ng);
     let ng_small = (opts.ng_fallback > 0).then(|| neighbourhoods(inst, opts.ng_fallback));
-    let (horizons, capped) = horizons(inst, &segs, upper);
+    let (horizons, capped) = horizons(inst, segs, upper);
     let mut cols: Vec<Column> = Vec::new();
     let mut seen: HashSet<(usize, usize, Vec<Stop>)> = HashSet::new();
     let mut push = |cols: &mut Vec<Column>, c: Column| {
@@ -60,13 +78,19 @@ pub fn root(
             false
         }
     };
-    if let Some(split) = column::split(inst, &segs, warm) {
-        for c in split {
+    // The master's value of the warm plan alone (at the root: no seed).
+    if let Some(split) = column::split(inst, segs, warm) {
+        if seed.is_empty() && split.iter().all(|c| column::fits(&segs[c.seg], c)) {
+            out.warm_master = master::solve(inst, &lay, &split, false, 1e9, &[])
+                .filter(|m| !m.artificial)
+                .map(|m| m.value);
+        }
+        for c in split.into_iter().filter(|c| column::fits(&segs[c.seg], c)) {
             push(&mut cols, c);
         }
-        out.warm_master = master::solve(inst, &lay, &cols, false, 1e9, &[])
-            .filter(|m| !m.artificial)
-            .map(|m| m.value);
+    }
+    for c in seed {
+        push(&mut cols, c);
     }
     let left = |opts: &CgOptions| {
         opts.deadline.map_or(1e9, |d| {
@@ -74,7 +98,7 @@ pub fn root(
         })
     };
     // The segments as priced: nodes no plan better than `upper` uses dropped.
-    let mut work = segs.clone();
+    let mut work = segs.to_vec();
     let mut eliminated = false;
     out.banned = vec![Vec::new(); segs.len()];
     let tol = upper.map_or(0.0, |u| 1e-9 * u.abs().max(1.0));
@@ -96,17 +120,26 @@ pub fn root(
         };
         out.rounds += 1;
         out.lp = Some(lp.value);
+        out.x.clone_from(&lp.x);
         let mut mins = Vec::with_capacity(segs.len());
         let mut inexact = Vec::new();
         let (mut exact, mut added) = (true, 0);
         let t = Instant::now();
         for s in 0..segs.len() {
-            let p = lay.prices(inst, &segs, s, &lp.duals);
+            let p = lay.prices(inst, segs, s, &lp.duals);
             let labels = if heuristic {
                 opts.heuristic_labels
             } else {
                 opts.max_labels
             };
+            // Exact rounds drop labels that cannot end below the convexity
+            // dual (a route there prices out, and the bound keeps that dual).
+            let comp = if heuristic {
+                None
+            } else {
+                enumerate::completion_bound(inst, &work[s], &p, horizons[s])
+            };
+            let prune = comp.as_ref().map(|c| (c, lp.duals[s]));
             let run = |ng: &[u128]| {
                 let (seg, h) = (&work[s], horizons[s]);
                 pricing::price(
@@ -119,6 +152,7 @@ pub fn root(
                     labels,
                     opts.deadline,
                     heuristic,
+                    prune,
                 )
             };
             let mut priced = run(&ng);
@@ -140,7 +174,7 @@ pub fn root(
                 if rc - lp.duals[s] >= -1e-9 {
                     continue;
                 }
-                if let Some(c) = column::build(inst, &segs, s, entry, &flex, close) {
+                if let Some(c) = column::build(inst, segs, s, entry, &flex, close) {
                     added += usize::from(push(&mut cols, c));
                 }
             }
@@ -161,7 +195,7 @@ pub fn root(
         let t = Instant::now();
         let y = &lp.duals;
         let relax = |s: usize| {
-            let p = lay.prices(inst, &segs, s, y);
+            let p = lay.prices(inst, segs, s, y);
             enumerate::node_bounds(inst, &work[s], &p, horizons[s], opts.deadline)
         };
         let mut lbs: Vec<Option<enumerate::Bounds>> = vec![None; segs.len()];
@@ -174,6 +208,11 @@ pub fn root(
             }
         }
         let l = lay.lagrangian(inst, y, &mins);
+        if bounded && l == f64::INFINITY && mins.iter().all(|m| !m.is_nan()) {
+            // Some segment has no route (better than `upper`) at all.
+            out.infeasible = true;
+            break;
+        }
         if bounded && l.is_finite() && best.is_none_or(|b| l > b) {
             best = Some(l);
             // Nodes no plan better than u can use in a segment are dropped.
@@ -225,6 +264,8 @@ pub fn root(
         }
     }
     out.columns = cols.len();
+    out.pool.clone_from(&cols);
+    out.lagrangian = best;
     // A bound from a horizon holds for plans better than `upper` only.
     out.bound = best.map(|b| {
         let b = b - 1e-9 * b.abs().max(1.0);
@@ -235,6 +276,22 @@ pub fn root(
     });
     if eliminated {
         out.allowed = Some(work.iter().map(|s| s.nodes.clone()).collect());
+    }
+    // A whole LP solution is a plan; where the evaluator agrees with the
+    // LP's value, no plan of these segments is better.
+    if let (true, Some(l)) = (out.converged, best) {
+        if let Some((route, cost)) = whole_plan(inst, &cols, &out.x) {
+            let better = upper.is_none_or(|u| cost.objective < u);
+            if better {
+                if super::proves(cost.objective, l) {
+                    out.proven = true;
+                }
+                out.plan = Some((route, cost));
+                if out.proven {
+                    return out;
+                }
+            }
+        }
     }
     let (Some(u), Some((y, mins, l)), true) = (upper, last, out.converged) else {
         if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) {
@@ -247,9 +304,10 @@ pub fn root(
     }
     // A better plan first (a smaller gap to list): the integer master over
     // the generated routes.
-    let mut found: Option<(Vec<Stop>, Cost)> = None;
+    let mut found: Option<(Vec<Stop>, Cost)> = out.plan.take();
     let t = Instant::now();
     if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
+        let u = found.as_ref().map_or(u, |f| f.1.objective);
         if cost.feasible() && cost.objective < u {
             found = Some((route, cost));
         }
@@ -272,7 +330,7 @@ pub fn root(
         }
         let (mut listed, mut n) = (Vec::new(), 0);
         let complete = work.iter().enumerate().all(|(s, seg)| {
-            let p = lay.prices(inst, &segs, s, &y);
+            let p = lay.prices(inst, segs, s, &y);
             let room = opts
                 .enumerate
                 .min(MAX_INTEGER_COLUMNS.saturating_sub(n))
@@ -284,7 +342,7 @@ pub fn root(
             };
             n += rs.len();
             let built = rs.into_iter().filter_map(|(entry, flex, close)| {
-                column::build(inst, &segs, s, entry, &flex, close)
+                column::build(inst, segs, s, entry, &flex, close)
             });
             listed.extend(built);
             true
@@ -387,4 +445,25 @@ fn integer_plan(
         cost.breaks += 1;
     }
     Some((route, cost, sol.value, picked))
+}
+
+/// The plan of an LP solution whose route columns are all 0 or 1, when it
+/// covers every event, with the evaluator's cost (feasible only).
+fn whole_plan(inst: &Instance, cols: &[Column], x: &[f64]) -> Option<(Vec<Stop>, Cost)> {
+    if x.is_empty() || x.iter().any(|&v| v > 1e-6 && v < 1.0 - 1e-6) {
+        return None;
+    }
+    let mut chosen: Vec<&Column> = cols
+        .iter()
+        .zip(x)
+        .filter(|(_, v)| **v > 0.5)
+        .map(|(c, _)| c)
+        .collect();
+    chosen.sort_by_key(|c| c.seg);
+    let route = column::join(&chosen);
+    if route.len() != inst.n() {
+        return None;
+    }
+    let cost = evaluate(inst, &route);
+    cost.feasible().then_some((route, cost))
 }

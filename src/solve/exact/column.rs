@@ -236,3 +236,20 @@ pub(crate) fn split(inst: &Instance, segs: &[Segment], route: &[Stop]) -> Option
 pub(crate) fn join(cols: &[&Column]) -> Vec<Stop> {
     cols.iter().flat_map(|c| c.stops.iter().copied()).collect()
 }
+
+/// The column is a route of `seg` as branching restricted it: its nodes,
+/// charge flags and closer stop are allowed there.
+pub(crate) fn fits(seg: &Segment, c: &Column) -> bool {
+    let flex = if seg.closer.is_some() {
+        c.stops.len().saturating_sub(1)
+    } else {
+        c.stops.len()
+    };
+    let (head, tail) = c.stops.split_at(flex);
+    head.iter().all(|st| {
+        let (e, l) = (st.ev as usize, st.loc as usize);
+        seg.nodes.contains(&(e, l)) && seg.charge_ok(e, st.charge)
+    }) && tail
+        .iter()
+        .all(|st| seg.closer_locs.contains(&(st.loc as usize)) && seg.closer_ok(st.charge))
+}

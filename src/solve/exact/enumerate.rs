@@ -79,7 +79,9 @@ impl<'a> Ctx<'a> {
         let (inst, seg, p) = (self.inst, self.seg, self.p);
         for &cl in &seg.closer_locs {
             for charge in [false, true] {
-                if charge && (seg.closer.is_none() || !inst.can_charge(cl)) {
+                if charge && (seg.closer.is_none() || !inst.can_charge(cl))
+                    || !seg.closer_ok(charge)
+                {
                     continue;
                 }
                 let Some((a, km, gain)) = close_step(inst, seg.closer, t, loc, cl, charge) else {
@@ -139,6 +141,9 @@ impl<'a> Ctx<'a> {
         b: Option<f64>,
     ) -> Option<(Secs, f64, f64)> {
         let (e, l) = self.seg.nodes[j];
+        if !self.seg.charge_ok(e, charge) {
+            return None;
+        }
         let (g, km, gain) = flex_step(self.inst, t, loc, e, l, charge)?;
         let mut c = self.p.per_km * km + self.p.per_visit[e];
         if charge {
@@ -189,6 +194,44 @@ pub(crate) fn routes(
         }
     }
     Some(out)
+}
+
+/// The completion bound of [`completion`] on its time grid, for pricing to
+/// drop labels that cannot end below a threshold.
+#[derive(Debug, Clone)]
+pub(crate) struct Completion {
+    t0: Secs,
+    bucket: Secs,
+    nb: usize,
+    comp: Vec<Vec<f64>>,
+}
+
+impl Completion {
+    /// A lower bound on the reduced cost still to come after leaving node
+    /// `j` (of the segment it was computed for) at `t`.
+    pub fn after(&self, j: usize, t: Secs) -> f64 {
+        let b = (((t - self.t0) / self.bucket).max(0) as usize).min(self.nb);
+        self.comp[j][b]
+    }
+}
+
+/// The completion bound of `seg` at prices `p`; `None` when the span is
+/// too long for the grid.
+pub(crate) fn completion_bound(
+    inst: &Instance,
+    seg: &Segment,
+    p: &Prices,
+    horizon: Secs,
+) -> Option<Completion> {
+    let cx = Ctx::new(inst, seg, p, horizon, None);
+    let (t0, bucket, nb) = grid(&cx)?;
+    let comp = completion(&cx, (t0, bucket, nb));
+    Some(Completion {
+        t0,
+        bucket,
+        nb,
+        comp,
+    })
 }
 
 /// The time grid of a segment: first departure, bucket length (no longer

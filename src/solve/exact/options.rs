@@ -32,6 +32,10 @@ pub struct CgOptions {
     pub cut_rounds: usize,
     /// Cuts added per separation round at most.
     pub cuts_per_round: usize,
+    /// Branch-and-price nodes at most after the root (0: the root only).
+    pub max_nodes: usize,
+    /// The tree stops here (`None`: at `deadline`); the root keeps `deadline`.
+    pub tree_deadline: Option<Instant>,
 }
 
 impl Default for CgOptions {
@@ -48,6 +52,8 @@ impl Default for CgOptions {
             caps: true,
             cut_rounds: 0,
             cuts_per_round: 16,
+            max_nodes: 100_000,
+            tree_deadline: None,
         }
     }
 }
@@ -90,4 +96,16 @@ pub struct CgOutcome {
     /// Per segment, drives between two allowed nodes that no plan better
     /// than `upper` takes there.
     pub banned: Vec<Vec<crate::solve::mip::Drive>>,
+    /// The best Lagrangian bound of a round whose pricing ran to the end,
+    /// not capped at `upper` (it holds for the plans better than `upper`).
+    pub lagrangian: Option<f64>,
+    /// No plan better than `upper` exists (a segment has no such route).
+    pub infeasible: bool,
+    /// Branch-and-price nodes solved after the root, and those left open
+    /// at the end (by the limit, or with no branching candidate).
+    pub tree: (usize, usize),
+    /// The columns of the column generation (the listed ones left out).
+    pub(crate) pool: Vec<super::column::Column>,
+    /// The last master LP's values of the first columns of `pool`.
+    pub(crate) x: Vec<f64>,
 }

@@ -20,6 +20,7 @@ use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use super::column::{cap_step, close_step, flex_step, time_cost};
+use super::enumerate::Completion;
 use super::segments::{Segment, exits, latest_arrival};
 use crate::eval::Stop;
 use crate::instance::{Instance, Secs};
@@ -134,6 +135,7 @@ pub(crate) fn price(
     max_labels: usize,
     deadline: Option<Instant>,
     heuristic: bool,
+    prune: Option<(&Completion, f64)>,
 ) -> Priced {
     let latest = latest_arrival(inst, seg.closer).min(horizon);
     let nodes = &seg.nodes;
@@ -147,6 +149,29 @@ pub(crate) fn price(
                 .unwrap_or(0)
         })
         .collect();
+    // Per node, each event of the segment with the latest departure from
+    // there that still reaches it: past it the event counts as visited,
+    // which only strengthens dominance (Feillet et al.'s unreachable events).
+    let late: Vec<Vec<(Secs, usize)>> = nodes
+        .iter()
+        .map(|&(_, from)| {
+            let mut by_event: Vec<(Secs, usize)> = Vec::new();
+            for &(e, l) in nodes {
+                let d = inst.windows[e].close - inst.matrix.secs(from, l);
+                match by_event.iter_mut().find(|x| x.1 == e) {
+                    Some(x) => x.0 = x.0.max(d),
+                    None => by_event.push((d, e)),
+                }
+            }
+            by_event
+        })
+        .collect();
+    let unreachable = |j: usize, g: Secs| {
+        late[j]
+            .iter()
+            .filter(|&&(d, _)| g > d)
+            .fold(0u128, |m, &(_, e)| m | 1u128 << e)
+    };
     let mut arena: Vec<Label> = Vec::new();
     let mut at: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
     let mut heap: BinaryHeap<Reverse<(Secs, u32)>> = BinaryHeap::new();
@@ -174,7 +199,9 @@ pub(crate) fn price(
         |arena: &[Label], idx: u32, loc: usize, t: Secs, (c, b): (f64, f64), entry: u16| {
             for &cl in &seg.closer_locs {
                 for charge in [false, true] {
-                    if charge && (seg.closer.is_none() || !inst.can_charge(cl)) {
+                    if charge && (seg.closer.is_none() || !inst.can_charge(cl))
+                        || !seg.closer_ok(charge)
+                    {
                         continue;
                     }
                     let Some((a, km, gain)) = close_step(inst, seg.closer, t, loc, cl, charge)
@@ -247,7 +274,7 @@ pub(crate) fn price(
                 continue;
             }
             for charge in [false, true] {
-                if charge && !inst.can_charge(l) {
+                if charge && !inst.can_charge(l) || !seg.charge_ok(e, charge) {
                     continue;
                 }
                 let Some((g, km, gain)) = flex_step(inst, t, loc, e, l, charge) else {
@@ -261,9 +288,12 @@ pub(crate) fn price(
                 if charge {
                     c += eps + p.per_gain_pre * gain;
                 }
-                let m = (mem & ng[e]) | (1u128 << e);
+                let m = (mem & ng[e]) | (1u128 << e) | unreachable(j, g);
                 let (paid, odd) = sr.visit(odd, e);
                 c += paid;
+                if prune.is_some_and(|(comp, t)| c + comp.after(j, g) > t) {
+                    continue;
+                }
                 if at[j].iter().any(|&o| {
                     let o = &arena[o as usize];
                     o.alive
@@ -340,6 +370,10 @@ pub(crate) fn price(
         ) {
             exact = false;
         }
+    }
+    // Labels dropped by the completion bound end at or above its threshold.
+    if let Some((_, t)) = prune {
+        min = min.min(t);
     }
     Priced {
         min,

@@ -31,6 +31,29 @@ pub(crate) struct Segment {
     pub reference: Option<Secs>,
     /// The flexible (event, location) pairs that may be visited here.
     pub nodes: Vec<(usize, usize)>,
+    /// Flexible events (bit set) that may not charge here (branching).
+    pub no_charge: u128,
+    /// Flexible events (bit set) that must charge when visited here (branching).
+    pub must_charge: u128,
+    /// The closer's stop must (`Some(true)`) or may not charge (branching).
+    pub closer_charge: Option<bool>,
+}
+
+impl Segment {
+    /// Visiting flexible event `e` here with this charge flag is allowed.
+    pub fn charge_ok(&self, e: usize, charge: bool) -> bool {
+        let mask = if charge {
+            self.no_charge
+        } else {
+            self.must_charge
+        };
+        mask >> e & 1 == 0
+    }
+
+    /// Closing with this charge flag is allowed.
+    pub fn closer_ok(&self, charge: bool) -> bool {
+        self.closer_charge.is_none_or(|c| c == charge)
+    }
 }
 
 /// The exits of a skeleton event: per location, without and (fixed events
@@ -138,6 +161,9 @@ pub(crate) fn segments(inst: &Instance) -> Vec<Segment> {
             closer_locs,
             reference: day_closer.then_some(reference),
             nodes,
+            no_charge: 0,
+            must_charge: 0,
+            closer_charge: None,
         });
         if let Some(ev) = closer {
             if inst.windows[ev].kind == Kind::Separator {

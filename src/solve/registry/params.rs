@@ -35,6 +35,26 @@ pub(super) fn build_plain(own: &[(String, String)], solver: Built) -> Result<Bui
     }
 }
 
+/// The exact solver: `share` of the time for the route master (root and
+/// branch-and-price tree; the root alone has at most 0.6) before the MIP;
+/// `nodes`, the tree's node limit (0: the root only).
+pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError> {
+    let mut e = crate::solve::exact::Exact::default();
+    for (key, value) in own {
+        match key.as_str() {
+            "share" => {
+                e.tree_share = number(key, value, "a share between 0 and 1")?;
+                if !(0.0..=1.0).contains(&e.tree_share) {
+                    return Err(bad(key, value, "a share between 0 and 1"));
+                }
+            }
+            "nodes" => e.cg.max_nodes = number(key, value, "a whole number of nodes")?,
+            _ => return Err(unknown(key, &["share", "nodes"])),
+        }
+    }
+    Ok(Box::new(e))
+}
+
 /// Tabu search: `tenure` = `n/6`, `n/4`, `n/2`, `n`; `confirm`; `replan`.
 pub(super) fn build_tabu(own: &[(String, String)]) -> Result<Built, ParamError> {
     use crate::solve::tabu::{Tabu, TabuParams, Tenure};

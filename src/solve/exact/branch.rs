@@ -1,0 +1,310 @@
+//! Branch-and-price over segment routes (docs/mip.md, "Branching"): when
+//! the root's column generation and listing leave a gap, the plans are
+//! split by where an event is done, at which place, whether it charges
+//! there, and how a segment closes; each part is a restriction of the
+//! segments that pricing and listing respect, solved by [`cg::node`] in
+//! best-first order. A part whose bound reaches the best plan is closed;
+//! the bound of the whole is the least over the parts left open.
+
+use std::cmp::Ordering as Order;
+use std::collections::{BTreeMap, BinaryHeap};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use super::cg::{self, CgOptions, CgOutcome};
+use super::column::{self, Column};
+use super::segments::{self, Segment};
+use crate::eval::{Cost, Stop};
+use crate::instance::Instance;
+
+/// A share of a route's LP value below which it counts as zero.
+const EPS: f64 = 1e-6;
+
+/// An open part of the plans: the segments as restricted, and the bound
+/// of the part it was split from.
+struct Open {
+    bound: f64,
+    order: usize,
+    segs: Vec<Segment>,
+}
+
+impl PartialEq for Open {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Order::Equal
+    }
+}
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<Order> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Open {
+    /// The least bound first (a max-heap of the reverse), then the oldest.
+    fn cmp(&self, o: &Self) -> Order {
+        o.bound
+            .total_cmp(&self.bound)
+            .then_with(|| o.order.cmp(&self.order))
+    }
+}
+
+/// The root, then branch-and-price while a gap is left, within
+/// `opts.deadline` and `opts.max_nodes` nodes after the root. The outcome
+/// is the root's, with the best plan, the bound of the whole tree and
+/// `tree` filled in.
+pub fn solve(
+    inst: &Instance,
+    warm: &[Stop],
+    upper: Option<f64>,
+    opts: &CgOptions,
+    cancel: &AtomicBool,
+) -> CgOutcome {
+    let mut root = cg::root(inst, warm, upper, opts, cancel);
+    if root
+        .note
+        .as_deref()
+        .is_some_and(|n| n.starts_with("declined"))
+        || opts.max_nodes == 0
+    {
+        return root;
+    }
+    let mut best: Option<(Vec<Stop>, Cost)> = root.plan.clone();
+    let mut u = upper
+        .into_iter()
+        .chain(best.as_ref().map(|b| b.1.objective));
+    let Some(mut ub) = u.next() else {
+        return root;
+    };
+    ub = u.fold(ub, f64::min);
+    let done = |b: f64, ub: f64| super::proves(ub, b);
+    let Some(root_bound) = node_bound(&root) else {
+        return root;
+    };
+    if root.proven || root.infeasible || done(root_bound, ub) {
+        root.proven |= done(root_bound, ub);
+        return root;
+    }
+    let full = narrowed(segments::segments(inst), &root);
+    // Below the root no listing (measured: it cost more nodes than it closed).
+    let child = CgOptions {
+        enumerate: 0,
+        deadline: opts.tree_deadline.or(opts.deadline),
+        ..*opts
+    };
+    let mut pool: Vec<Column> = std::mem::take(&mut root.pool);
+    let mut heap = BinaryHeap::new();
+    let mut order = 0;
+    let mut stuck: Vec<f64> = Vec::new();
+    match split(&full, &pool, &root.x) {
+        Some(children) => {
+            for segs in children {
+                order += 1;
+                heap.push(Open {
+                    bound: root_bound,
+                    order,
+                    segs,
+                });
+            }
+        }
+        None => stuck.push(root_bound),
+    }
+    let warm_of =
+        |best: &Option<(Vec<Stop>, Cost)>| best.as_ref().map_or(warm.to_vec(), |b| b.0.clone());
+    let (mut solved, mut labels) = (0, 0);
+    let out_of_time =
+        || cancel.load(Ordering::Relaxed) || child.deadline.is_some_and(|d| Instant::now() >= d);
+    while let Some(open) = heap.pop() {
+        if done(open.bound, ub) {
+            continue;
+        }
+        if solved >= opts.max_nodes || out_of_time() {
+            heap.push(open);
+            break;
+        }
+        solved += 1;
+        let seed: Vec<Column> = pool
+            .iter()
+            .filter(|c| column::fits(&open.segs[c.seg], c))
+            .cloned()
+            .collect();
+        let route = warm_of(&best);
+        let mut out = cg::node(inst, &open.segs, seed, &route, Some(ub), &child, cancel);
+        labels += out.labels;
+        if let Some((r, c)) = out.plan.take() {
+            if c.feasible() && c.objective < ub {
+                ub = c.objective;
+                best = Some((r, c));
+            }
+        }
+        let b = node_bound(&out).map_or(open.bound, |b| b.max(open.bound));
+        if out.proven || out.infeasible || done(b, ub) {
+            continue;
+        }
+        let children = split(&narrowed(open.segs.clone(), &out), &out.pool, &out.x);
+        merge(&mut pool, std::mem::take(&mut out.pool));
+        match children {
+            // Stopped by the deadline before it converged: open as it is.
+            _ if !out.converged && out_of_time() => heap.push(Open { bound: b, ..open }),
+            Some(children) => {
+                for segs in children {
+                    order += 1;
+                    heap.push(Open {
+                        bound: b,
+                        order,
+                        segs,
+                    });
+                }
+            }
+            None => stuck.push(b),
+        }
+    }
+    let open: Vec<f64> = heap
+        .iter()
+        .map(|o| o.bound)
+        .chain(stuck.iter().copied())
+        .filter(|&b| !done(b, ub))
+        .collect();
+    let lower = open.iter().copied().fold(ub, f64::min);
+    root.tree = (solved, open.len());
+    root.labels += labels;
+    root.columns = pool.len();
+    if best.as_ref().is_some_and(|b| {
+        root.plan
+            .as_ref()
+            .is_none_or(|p| b.1.objective < p.1.objective)
+    }) {
+        root.plan = best;
+    }
+    root.bound = Some(root.bound.map_or(lower, |r| r.max(lower)));
+    root.proven = open.is_empty();
+    root
+}
+
+/// The bound a node's outcome gives for the plans of the node better than
+/// the upper bound it was solved with.
+fn node_bound(out: &CgOutcome) -> Option<f64> {
+    match (out.lagrangian, out.bound) {
+        (Some(l), Some(b)) => Some(l.max(b)),
+        (l, b) => l.or(b),
+    }
+}
+
+/// Adds the columns not yet in `pool`.
+fn merge(pool: &mut Vec<Column>, new: Vec<Column>) {
+    let mut seen: std::collections::HashSet<(usize, usize, Vec<Stop>)> = pool
+        .iter()
+        .map(|c| (c.seg, c.entry, c.stops.clone()))
+        .collect();
+    for c in new {
+        if seen.insert((c.seg, c.entry, c.stops.clone())) {
+            pool.push(c);
+        }
+    }
+}
+
+/// The two parts the LP solution `x` (over the first columns of `cols`)
+/// is split into, each as restricted segments: by the most fractional of,
+/// in turn, an event's segment, its place there, its charging there, the
+/// closer's charging and the closer's place. `None` when all of these are
+/// whole (routes that differ only in order), or the LP used no route.
+fn split(segs: &[Segment], cols: &[Column], x: &[f64]) -> Option<Vec<Vec<Segment>>> {
+    // Shares keyed by what they decide, in a fixed order.
+    let mut share: [BTreeMap<(usize, usize, usize), f64>; 5] = Default::default();
+    for (c, &v) in cols.iter().zip(x) {
+        if v <= EPS {
+            continue;
+        }
+        let s = c.seg;
+        let closes = segs[s].closer.is_some();
+        let flex = if closes {
+            c.stops.len() - 1
+        } else {
+            c.stops.len()
+        };
+        for st in &c.stops[..flex] {
+            let (e, l) = (st.ev as usize, st.loc as usize);
+            *share[0].entry((e, s, 0)).or_default() += v;
+            *share[1].entry((e, s, l)).or_default() += v;
+            if st.charge {
+                *share[2].entry((e, s, 0)).or_default() += v;
+            }
+        }
+        if let Some(st) = c.stops.get(flex) {
+            if st.charge {
+                *share[3].entry((s, 0, 0)).or_default() += v;
+            } else {
+                share[3].entry((s, 0, 0)).or_default();
+            }
+            *share[4].entry((s, st.loc as usize, 0)).or_default() += v;
+        }
+    }
+    for (kind, m) in share.iter().enumerate() {
+        let pick = m
+            .iter()
+            .filter(|&(_, &v)| v > EPS && v < 1.0 - EPS)
+            .max_by(|a, b| {
+                let f = |v: f64| v.min(1.0 - v);
+                f(*a.1).total_cmp(&f(*b.1)).then_with(|| b.0.cmp(a.0))
+            });
+        if let Some((&(a, b, c), _)) = pick {
+            return Some(children(segs, kind, a, b, c));
+        }
+    }
+    None
+}
+
+/// The two restrictions of `segs` for the chosen share (see [`split`]).
+fn children(segs: &[Segment], kind: usize, a: usize, b: usize, c: usize) -> Vec<Vec<Segment>> {
+    let (mut no, mut yes) = (segs.to_vec(), segs.to_vec());
+    match kind {
+        // Event a in segment b, or not.
+        0 => {
+            no[b].nodes.retain(|n| n.0 != a);
+            for (s, seg) in yes.iter_mut().enumerate() {
+                if s != b {
+                    seg.nodes.retain(|n| n.0 != a);
+                }
+            }
+        }
+        // Event a at place c in segment b, or not.
+        1 => {
+            no[b].nodes.retain(|&n| n != (a, c));
+            for (s, seg) in yes.iter_mut().enumerate() {
+                seg.nodes.retain(|&n| n.0 != a || (s == b && n.1 == c));
+            }
+        }
+        // Event a charging in segment b, or not.
+        2 => {
+            no[b].no_charge |= 1u128 << a;
+            yes[b].must_charge |= 1u128 << a;
+            for (s, seg) in yes.iter_mut().enumerate() {
+                if s != b {
+                    seg.nodes.retain(|n| n.0 != a);
+                }
+            }
+        }
+        // Segment a's closer charging, or not.
+        3 => {
+            no[a].closer_charge = Some(false);
+            yes[a].closer_charge = Some(true);
+        }
+        // Segment a's closer at place b, or not.
+        _ => {
+            no[a].closer_locs.retain(|&l| l != b);
+            yes[a].closer_locs.retain(|&l| l == b);
+        }
+    }
+    vec![no, yes]
+}
+
+/// The segments without the nodes that a node's reduced-cost elimination
+/// dropped (no plan of it better than the upper bound visits them; the
+/// upper bound only falls, so this holds for its parts too).
+fn narrowed(mut segs: Vec<Segment>, out: &CgOutcome) -> Vec<Segment> {
+    if let Some(allowed) = &out.allowed {
+        for (seg, keep) in segs.iter_mut().zip(allowed) {
+            seg.nodes.retain(|n| keep.contains(n));
+        }
+    }
+    segs
+}
