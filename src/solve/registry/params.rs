@@ -37,7 +37,8 @@ pub(super) fn build_plain(own: &[(String, String)], solver: Built) -> Result<Bui
 
 /// The exact solver: `share` of the time for the route master (root and
 /// branch-and-price tree; the root alone has at most 0.6) before the MIP;
-/// `nodes`, the tree's node limit (0: the root only).
+/// `nodes`, the tree's node limit (0: the root only); `labels`, the labels
+/// of one exact pricing call at most.
 pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError> {
     let mut e = crate::solve::exact::Exact::default();
     for (key, value) in own {
@@ -49,7 +50,8 @@ pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError>
                 }
             }
             "nodes" => e.cg.max_nodes = number(key, value, "a whole number of nodes")?,
-            _ => return Err(unknown(key, &["share", "nodes"])),
+            "labels" => e.cg.max_labels = number(key, value, "a whole number of labels")?,
+            _ => return Err(unknown(key, &["share", "nodes", "labels"])),
         }
     }
     Ok(Box::new(e))
