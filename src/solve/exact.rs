@@ -1,12 +1,14 @@
 //! The exact solver `--solver exact` (docs/mip.md, "Day routes"): a
 //! set-partitioning model over *segment routes* (the week cut by fixed
-//! events and separators), whose LP is solved by column generation at the
-//! root with labelling over time windows and charging (ng-routes). Its
+//! events and separators), whose LP is solved by column generation with
+//! labelling over time windows and charging (elementary, or ng-routes),
+//! at the root and in a branch-and-price tree (`branch.rs`). Its
 //! Lagrangian bound is a lower bound on f that does not split events
 //! between days. The plan comes from the warm start, the integer master
-//! over the generated routes, then the paper's MIP (`mip`) with the time
-//! left, warm-started from the best plan; the bound reported is the better
-//! of the two. Every plan is re-scored by the evaluator.
+//! over the generated routes, whole LP solutions in the tree, then the
+//! paper's MIP (`mip`) with the time left, warm-started from the best plan;
+//! the bound reported is the better of the two. Every plan is re-scored by
+//! the evaluator.
 // Index loops over per-node arrays in step read clearer than zips here.
 #![allow(clippy::needless_range_loop, clippy::collapsible_if)]
 
@@ -47,7 +49,7 @@ pub fn proves(objective: f64, bound: f64) -> bool {
 /// Elementary pricing up to this many events (see [`Exact::elementary_max_events`]).
 pub const ELEMENTARY_MAX_EVENTS: usize = 30;
 
-/// The exact solver: root column generation, then the MIP.
+/// The exact solver: column generation at the root and in a tree, then the MIP.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Exact {
     /// Limits of the column generation (its deadline is set per solve).
