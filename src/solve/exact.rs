@@ -47,7 +47,7 @@ pub fn proves(objective: f64, bound: f64) -> bool {
 }
 
 /// Elementary pricing up to this many events (see [`Exact::elementary_max_events`]).
-pub const ELEMENTARY_MAX_EVENTS: usize = 30;
+pub const ELEMENTARY_MAX_EVENTS: usize = 64;
 
 /// The exact solver: column generation at the root and in a tree, then the MIP.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,9 +64,10 @@ pub struct Exact {
     /// Tabu iterations on the warm start without a time limit.
     pub tabu_iterations: u64,
     /// Pricing is elementary (`cg.ng`) up to this many events and uses
-    /// ng-routes of `cg.ng_fallback` events beyond (docs/mip.md: at 30
-    /// events elementary pricing halved the gap at the limit, at 45 and 60 its
-    /// labelling stopped at the label limit on most trips and left no bound).
+    /// ng-routes of `cg.ng_fallback` events beyond (docs/benchmarks.md,
+    /// "Branch-and-price": with unreachable events and the completion bound,
+    /// elementary pricing at 45 and 60 events gave a bound on more trips and
+    /// a smaller median gap than ng-8; not measured beyond 60).
     pub elementary_max_events: usize,
 }
 

@@ -94,7 +94,7 @@ pub const SOLVERS: &[Entry] = &[
         name: "exact",
         label: "exact",
         about: "branch-and-price over day routes for the bound, then the MIP",
-        params: &["share", "nodes", "labels"],
+        params: params::EXACT_KEYS,
         build: params::build_exact,
     },
     Entry {

@@ -44,7 +44,7 @@ impl Default for CgOptions {
             enumerate: 200_000,
             max_rounds: 400,
             max_labels: 50_000,
-            heuristic_labels: 40_000,
+            heuristic_labels: 5_000,
             ng: 128,
             ng_fallback: 8,
             keep: 20,

@@ -35,10 +35,15 @@ pub(super) fn build_plain(own: &[(String, String)], solver: Built) -> Result<Bui
     }
 }
 
+/// The parameters the exact solver takes.
+pub(super) const EXACT_KEYS: &[&str] =
+    &["share", "nodes", "labels", "heuristic_labels", "elementary"];
+
 /// The exact solver: `share` of the time for the route master (root and
 /// branch-and-price tree; the root alone has at most 0.6) before the MIP;
 /// `nodes`, the tree's node limit (0: the root only); `labels`, the labels
-/// of one exact pricing call at most.
+/// of one exact pricing call at most; `heuristic_labels`, of a heuristic
+/// one; `elementary`, the most events priced with elementary routes.
 pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError> {
     let mut e = crate::solve::exact::Exact::default();
     for (key, value) in own {
@@ -51,7 +56,13 @@ pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError>
             }
             "nodes" => e.cg.max_nodes = number(key, value, "a whole number of nodes")?,
             "labels" => e.cg.max_labels = number(key, value, "a whole number of labels")?,
-            _ => return Err(unknown(key, &["share", "nodes", "labels"])),
+            "heuristic_labels" => {
+                e.cg.heuristic_labels = number(key, value, "a whole number of labels")?
+            }
+            "elementary" => {
+                e.elementary_max_events = number(key, value, "a whole number of events")?
+            }
+            _ => return Err(unknown(key, EXACT_KEYS)),
         }
     }
     Ok(Box::new(e))
