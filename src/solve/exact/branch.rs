@@ -96,16 +96,7 @@ pub fn solve(
     let mut order = 0;
     let mut stuck: Vec<f64> = Vec::new();
     match split(&full, &pool, &root.x) {
-        Some(children) => {
-            for segs in children {
-                order += 1;
-                heap.push(Open {
-                    bound: root_bound,
-                    order,
-                    segs,
-                });
-            }
-        }
+        Some(children) => push(&mut heap, &mut order, children, root_bound),
         None => stuck.push(root_bound),
     }
     let warm_of =
@@ -145,16 +136,7 @@ pub fn solve(
         match children {
             // Stopped by the deadline before it converged: open as it is.
             _ if !out.converged && out_of_time() => heap.push(Open { bound: b, ..open }),
-            Some(children) => {
-                for segs in children {
-                    order += 1;
-                    heap.push(Open {
-                        bound: b,
-                        order,
-                        segs,
-                    });
-                }
-            }
+            Some(children) => push(&mut heap, &mut order, children, b),
             None => stuck.push(b),
         }
     }
@@ -178,6 +160,18 @@ pub fn solve(
     root.bound = Some(root.bound.map_or(lower, |r| r.max(lower)));
     root.proven = open.is_empty();
     root
+}
+
+/// Opens the parts `children` of a part whose bound is `bound`.
+fn push(heap: &mut BinaryHeap<Open>, order: &mut usize, children: Vec<Vec<Segment>>, bound: f64) {
+    for segs in children {
+        *order += 1;
+        heap.push(Open {
+            bound,
+            order: *order,
+            segs,
+        });
+    }
 }
 
 /// The bound a node's outcome gives for the plans of the node better than
