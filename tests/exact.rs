@@ -37,6 +37,36 @@ fn verified(trip: &Trip, inst: &Instance, s: &Solution, what: &str) {
     assert!(report.is_ok(), "{what}: {report}");
 }
 
+/// A tiny trip with a feasible plan, and what enumeration found of it.
+struct Tiny {
+    seed: u64,
+    trip: Trip,
+    inst: Instance,
+    /// The optimum's f and plan.
+    f: f64,
+    opt: Vec<Stop>,
+    /// Feasible plans sampled by the enumeration.
+    sample: Vec<Vec<Stop>>,
+}
+
+/// The 40 tiny trips of `tiny_trips::tiny`, those with a feasible plan.
+fn feasible_tiny_trips() -> impl Iterator<Item = Tiny> {
+    (0..40u64).filter_map(|seed| {
+        let trip = tiny_trips::tiny(seed);
+        let inst = prepare(&trip).expect("compiles");
+        let (best, sample) = tiny_trips::enumerate(&inst, |_| true);
+        let (f, opt) = best?;
+        Some(Tiny {
+            seed,
+            trip,
+            inst,
+            f,
+            opt,
+            sample,
+        })
+    })
+}
+
 fn solve(solver: &dyn Solver, inst: &Instance) -> Solution {
     let mut ctx = Context::new(StopRule::default(), 1, &NoProgress);
     solver.solve(inst, &mut ctx)
@@ -45,11 +75,14 @@ fn solve(solver: &dyn Solver, inst: &Instance) -> Solution {
 #[test]
 fn the_bound_never_exceeds_the_enumerated_optimum_on_tiny_trips() {
     let (mut feasible, mut tight, mut by_cg) = (0, 0, 0);
-    for seed in 0..40u64 {
-        let trip = tiny_trips::tiny(seed);
-        let inst = prepare(&trip).expect("compiles");
-        let (best, _) = tiny_trips::enumerate(&inst, |_| true);
-        let Some((f, _)) = best else { continue };
+    for Tiny {
+        seed,
+        trip,
+        inst,
+        f,
+        ..
+    } in feasible_tiny_trips()
+    {
         feasible += 1;
         let what = format!("tiny {seed}");
         let warm = bfd::bfd_route(&inst);
@@ -202,11 +235,15 @@ fn route_allowed(
 #[test]
 fn reduced_cost_elimination_keeps_every_plan_better_than_the_upper_bound() {
     let (mut checked, mut dropped, mut all, mut banned) = (0, 0, 0, 0);
-    for seed in 0..40u64 {
-        let trip = tiny_trips::tiny(seed);
-        let inst = prepare(&trip).expect("compiles");
-        let (best, sample) = tiny_trips::enumerate(&inst, |_| true);
-        let Some((f, opt)) = best else { continue };
+    for Tiny {
+        seed,
+        inst,
+        f,
+        opt,
+        sample,
+        ..
+    } in feasible_tiny_trips()
+    {
         // As if the warm start were 0.5 % above the optimum.
         let upper = f + 0.005 * f.abs().max(1e-3);
         let opts = CgOptions {
@@ -272,11 +309,14 @@ fn the_master_never_values_a_plan_above_its_f() {
     // Every plan, alone in the master (max_rounds 0: no pricing), is a point
     // of it with the same f or less; the cap rows only raise that value.
     let (mut plans, mut tighter, mut exact_with, mut exact_without) = (0, 0, 0, 0);
-    for seed in 0..40u64 {
-        let trip = tiny_trips::tiny(seed);
-        let inst = prepare(&trip).expect("compiles");
-        let (best, sample) = tiny_trips::enumerate(&inst, |_| true);
-        let Some((_, opt)) = best else { continue };
+    for Tiny {
+        seed,
+        inst,
+        opt,
+        sample,
+        ..
+    } in feasible_tiny_trips()
+    {
         for plan in std::iter::once(&opt).chain(&sample) {
             let f = evaluate(&inst, plan).objective;
             let value = |caps: bool| {
@@ -312,11 +352,14 @@ fn a_listing_within_part_of_the_gap_still_bounds_the_optimum() {
     // listing falls back to a quarter (a sixteenth) of the gap; the bound it
     // gives must stay below the enumerated optimum.
     let (mut bounded, mut proven) = (0, 0);
-    for seed in 0..40u64 {
-        let trip = tiny_trips::tiny(seed);
-        let inst = prepare(&trip).expect("compiles");
-        let (best, sample) = tiny_trips::enumerate(&inst, |_| true);
-        let Some((f, _)) = best else { continue };
+    for Tiny {
+        seed,
+        inst,
+        f,
+        sample,
+        ..
+    } in feasible_tiny_trips()
+    {
         let score = |r: &Vec<Stop>| evaluate(&inst, r).objective;
         let Some(worst) = sample.iter().max_by(|a, b| score(a).total_cmp(&score(b))) else {
             continue;
@@ -352,11 +395,7 @@ fn a_listing_within_part_of_the_gap_still_bounds_the_optimum() {
 #[test]
 fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
     let (mut feasible, mut closed, mut branched) = (0, 0, 0);
-    for seed in 0..40u64 {
-        let trip = tiny_trips::tiny(seed);
-        let inst = prepare(&trip).expect("compiles");
-        let (best, _) = tiny_trips::enumerate(&inst, |_| true);
-        let Some((f, _)) = best else { continue };
+    for Tiny { seed, inst, f, .. } in feasible_tiny_trips() {
         feasible += 1;
         let what = format!("tiny {seed}");
         let warm = bfd::bfd_route(&inst);

@@ -7,12 +7,12 @@
 //! the bound of the whole is the least over the parts left open.
 
 use std::cmp::Ordering as Order;
-use std::collections::{BTreeMap, BinaryHeap};
+use std::collections::{BTreeMap, BinaryHeap, HashSet};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use super::cg::{self, CgOptions, CgOutcome};
-use super::column::{self, Column};
+use super::column::{self, Column, Key};
 use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop};
 use crate::instance::Instance;
@@ -59,13 +59,12 @@ pub fn solve(
     opts: &CgOptions,
     cancel: &AtomicBool,
 ) -> CgOutcome {
-    let mut root = cg::root(inst, warm, upper, opts, cancel);
-    if root
-        .note
-        .as_deref()
-        .is_some_and(|n| n.starts_with("declined"))
-        || opts.max_nodes == 0
-    {
+    if let Some(why) = segments::decline(inst) {
+        return cg::declined(&why);
+    }
+    let segs = segments::segments(inst);
+    let mut root = cg::node(inst, &segs, Vec::new(), warm, upper, opts, cancel);
+    if opts.max_nodes == 0 {
         return root;
     }
     let mut best: Option<(Vec<Stop>, Cost)> = root.plan.clone();
@@ -84,7 +83,7 @@ pub fn solve(
         root.proven |= done(root_bound, ub);
         return root;
     }
-    let full = narrowed(segments::segments(inst), &root);
+    let full = narrowed(segs, &root);
     // Below the root no listing (measured: it cost more nodes than it closed).
     let child = CgOptions {
         enumerate: 0,
@@ -92,6 +91,7 @@ pub fn solve(
         ..*opts
     };
     let mut pool: Vec<Column> = std::mem::take(&mut root.pool);
+    let mut seen: HashSet<Key> = pool.iter().map(Column::key).collect();
     let mut heap = BinaryHeap::new();
     let mut order = 0;
     let mut stuck: Vec<f64> = Vec::new();
@@ -132,7 +132,11 @@ pub fn solve(
             continue;
         }
         let children = split(&narrowed(open.segs.clone(), &out), &out.pool, &out.x);
-        merge(&mut pool, std::mem::take(&mut out.pool));
+        for c in std::mem::take(&mut out.pool) {
+            if seen.insert(c.key()) {
+                pool.push(c);
+            }
+        }
         match children {
             // Stopped by the deadline before it converged: open as it is.
             _ if !out.converged && out_of_time() => heap.push(Open { bound: b, ..open }),
@@ -180,19 +184,6 @@ fn node_bound(out: &CgOutcome) -> Option<f64> {
     match (out.lagrangian, out.bound) {
         (Some(l), Some(b)) => Some(l.max(b)),
         (l, b) => l.or(b),
-    }
-}
-
-/// Adds the columns not yet in `pool`.
-fn merge(pool: &mut Vec<Column>, new: Vec<Column>) {
-    let mut seen: std::collections::HashSet<(usize, usize, Vec<Stop>)> = pool
-        .iter()
-        .map(|c| (c.seg, c.entry, c.stops.clone()))
-        .collect();
-    for c in new {
-        if seen.insert((c.seg, c.entry, c.stops.clone())) {
-            pool.push(c);
-        }
     }
 }
 

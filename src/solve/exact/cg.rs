@@ -39,14 +39,26 @@ pub fn root(
     opts: &CgOptions,
     cancel: &AtomicBool,
 ) -> CgOutcome {
-    if let Some(why) = segments::decline(inst) {
-        return CgOutcome {
-            note: Some(format!("declined: {why}")),
-            ..CgOutcome::default()
-        };
+    match segments::decline(inst) {
+        Some(why) => declined(&why),
+        None => node(
+            inst,
+            &segments::segments(inst),
+            Vec::new(),
+            warm,
+            upper,
+            opts,
+            cancel,
+        ),
     }
-    let segs = segments::segments(inst);
-    node(inst, &segs, Vec::new(), warm, upper, opts, cancel)
+}
+
+/// The outcome of declining a trip the method cannot model (`why`).
+pub(crate) fn declined(why: &str) -> CgOutcome {
+    CgOutcome {
+        note: Some(format!("declined: {why}")),
+        ..CgOutcome::default()
+    }
 }
 
 /// Column generation over the segments `segs` (those of the trip, or
@@ -69,9 +81,9 @@ pub(crate) fn node(
     let ng_small = (opts.ng_fallback > 0).then(|| neighbourhoods(inst, opts.ng_fallback));
     let (horizons, capped) = horizons(inst, segs, upper);
     let mut cols: Vec<Column> = Vec::new();
-    let mut seen: HashSet<(usize, usize, Vec<Stop>)> = HashSet::new();
+    let mut seen: HashSet<column::Key> = HashSet::new();
     let mut push = |cols: &mut Vec<Column>, c: Column| {
-        if seen.insert((c.seg, c.entry, c.stops.clone())) {
+        if seen.insert(c.key()) {
             cols.push(c);
             true
         } else {
@@ -122,6 +134,8 @@ pub(crate) fn node(
         out.lp = Some(lp.value);
         out.x.clone_from(&lp.x);
         let mut mins = Vec::with_capacity(segs.len());
+        // Each segment's completion bound at this round's prices (exact rounds).
+        let mut comps: Vec<Option<enumerate::Completion>> = Vec::with_capacity(segs.len());
         let mut inexact = Vec::new();
         let (mut exact, mut added) = (true, 0);
         let t = Instant::now();
@@ -170,6 +184,7 @@ pub(crate) fn node(
                 inexact.push(s);
             }
             mins.push(priced.min);
+            comps.push(comp);
             for (rc, entry, flex, close) in priced.routes {
                 if rc - lp.duals[s] >= -1e-9 {
                     continue;
@@ -196,7 +211,8 @@ pub(crate) fn node(
         let y = &lp.duals;
         let relax = |s: usize| {
             let p = lay.prices(inst, segs, s, y);
-            enumerate::node_bounds(inst, &work[s], &p, horizons[s], opts.deadline)
+            let known = comps[s].as_ref();
+            enumerate::node_bounds(inst, &work[s], &p, horizons[s], opts.deadline, known)
         };
         let mut lbs: Vec<Option<enumerate::Bounds>> = vec![None; segs.len()];
         let mut bounded = true;
@@ -437,14 +453,22 @@ fn integer_plan(
 ) -> Option<(Vec<Stop>, Cost, f64, Vec<usize>)> {
     let sol = master::solve(inst, lay, cols, true, time_limit, nogoods)?;
     let picked: Vec<usize> = (0..cols.len()).filter(|&j| sol.x[j] > 0.5).collect();
-    let mut chosen: Vec<&Column> = picked.iter().map(|&j| &cols[j]).collect();
-    chosen.sort_by_key(|c| c.seg);
-    let route = column::join(&chosen);
-    let mut cost = evaluate(inst, &route);
-    if sol.artificial || route.len() != inst.n() {
+    let (route, mut cost, covers) = plan_of(inst, cols, &picked);
+    if sol.artificial || !covers {
         cost.breaks += 1;
     }
     Some((route, cost, sol.value, picked))
+}
+
+/// The plan of the columns `picked`, in segment order, the evaluator's
+/// cost of it, and whether it holds every event.
+fn plan_of(inst: &Instance, cols: &[Column], picked: &[usize]) -> (Vec<Stop>, Cost, bool) {
+    let mut chosen: Vec<&Column> = picked.iter().map(|&j| &cols[j]).collect();
+    chosen.sort_by_key(|c| c.seg);
+    let route = column::join(&chosen);
+    let cost = evaluate(inst, &route);
+    let covers = route.len() == inst.n();
+    (route, cost, covers)
 }
 
 /// The plan of an LP solution whose route columns are all 0 or 1, when it
@@ -453,17 +477,7 @@ fn whole_plan(inst: &Instance, cols: &[Column], x: &[f64]) -> Option<(Vec<Stop>,
     if x.is_empty() || x.iter().any(|&v| v > 1e-6 && v < 1.0 - 1e-6) {
         return None;
     }
-    let mut chosen: Vec<&Column> = cols
-        .iter()
-        .zip(x)
-        .filter(|(_, v)| **v > 0.5)
-        .map(|(c, _)| c)
-        .collect();
-    chosen.sort_by_key(|c| c.seg);
-    let route = column::join(&chosen);
-    if route.len() != inst.n() {
-        return None;
-    }
-    let cost = evaluate(inst, &route);
-    cost.feasible().then_some((route, cost))
+    let picked: Vec<usize> = (0..x.len()).filter(|&j| x[j] > 0.5).collect();
+    let (route, cost, covers) = plan_of(inst, cols, &picked);
+    (covers && cost.feasible()).then_some((route, cost))
 }

@@ -39,6 +39,16 @@ pub(crate) struct Column {
     pub cost: f64,
 }
 
+/// What tells two columns apart: segment, entry, stops.
+pub(crate) type Key = (usize, usize, Vec<Stop>);
+
+impl Column {
+    /// Its [`Key`].
+    pub fn key(&self) -> Key {
+        (self.seg, self.entry, self.stops.clone())
+    }
+}
+
 /// The result of one flexible stop: departure, km driven to it, potential gain.
 #[inline]
 pub(crate) fn flex_step(

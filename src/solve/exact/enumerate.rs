@@ -170,8 +170,7 @@ pub(crate) fn routes(
     deadline: Option<Instant>,
 ) -> Option<Vec<Route>> {
     let cx = Ctx::new(inst, seg, p, horizon, deadline);
-    let grid = grid(&cx)?;
-    let comp = completion(&cx, grid);
+    let comp = completion(&cx, grid(&cx)?);
     let mut out = Vec::new();
     let mut path: Vec<Stop> = Vec::new();
     for (k, x) in seg.entries.iter().enumerate() {
@@ -180,7 +179,6 @@ pub(crate) fn routes(
         let ok = dfs(
             &cx,
             &comp,
-            grid,
             k,
             at,
             (0, 0),
@@ -196,22 +194,29 @@ pub(crate) fn routes(
     Some(out)
 }
 
-/// The completion bound of [`completion`] on its time grid, for pricing to
-/// drop labels that cannot end below a threshold.
+/// The completion bound ([`completion`]) of one segment at one set of
+/// prices, on its time grid: what listing, the node bounds and pricing
+/// prune with.
 #[derive(Debug, Clone)]
 pub(crate) struct Completion {
     t0: Secs,
     bucket: Secs,
     nb: usize,
+    /// `comp[j][b]`: the least completion cost leaving node j at the start
+    /// of bucket b.
     comp: Vec<Vec<f64>>,
 }
 
 impl Completion {
+    /// The bucket that holds `t` (its start is ≤ t).
+    fn bucket(&self, t: Secs) -> usize {
+        (((t - self.t0) / self.bucket).max(0) as usize).min(self.nb)
+    }
+
     /// A lower bound on the reduced cost still to come after leaving node
     /// `j` (of the segment it was computed for) at `t`.
     pub fn after(&self, j: usize, t: Secs) -> f64 {
-        let b = (((t - self.t0) / self.bucket).max(0) as usize).min(self.nb);
-        self.comp[j][b]
+        self.comp[j][self.bucket(t)]
     }
 }
 
@@ -224,14 +229,7 @@ pub(crate) fn completion_bound(
     horizon: Secs,
 ) -> Option<Completion> {
     let cx = Ctx::new(inst, seg, p, horizon, None);
-    let (t0, bucket, nb) = grid(&cx)?;
-    let comp = completion(&cx, (t0, bucket, nb));
-    Some(Completion {
-        t0,
-        bucket,
-        nb,
-        comp,
-    })
+    Some(completion(&cx, grid(&cx)?))
 }
 
 /// The time grid of a segment: first departure, bucket length (no longer
@@ -270,7 +268,7 @@ fn grid(cx: &Ctx) -> Option<(Secs, Secs, usize)> {
 /// `comp[j][b]`: the least completion cost (closer included) leaving node
 /// j at the start of bucket b, without elementarity: a lower bound for every
 /// departure in that bucket (leaving earlier is never worse).
-fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Vec<Vec<f64>> {
+fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Completion {
     let seg = cx.seg;
     let n = seg.nodes.len();
     let mut comp = vec![vec![f64::INFINITY; nb + 1]; n];
@@ -292,7 +290,12 @@ fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Vec<Vec<f64>> 
             comp[j][b] = best;
         }
     }
-    comp
+    Completion {
+        t0,
+        bucket,
+        nb,
+        comp,
+    }
 }
 
 /// A lower bound on the reduced cost of every route of `seg`, per node of
@@ -307,16 +310,24 @@ pub(crate) fn node_bounds(
     p: &Prices,
     horizon: Secs,
     deadline: Option<Instant>,
+    known: Option<&Completion>,
 ) -> Option<Bounds> {
     let cx = Ctx::new(inst, seg, p, horizon, deadline);
-    let grid = grid(&cx)?;
-    let (t0, bucket, nb) = grid;
-    let comp = completion(&cx, grid);
+    let computed;
+    let comp = match known {
+        Some(c) => c,
+        None => {
+            computed = completion(&cx, grid(&cx)?);
+            &computed
+        }
+    };
     if deadline.is_some_and(|d| Instant::now() >= d) {
         return None;
     }
+    let (t0, bucket, nb) = (comp.t0, comp.bucket, comp.nb);
+    let at = |g: Secs| comp.bucket(g);
+    let comp = &comp.comp;
     let n = seg.nodes.len();
-    let at = |g: Secs| (((g - t0) / bucket).max(0) as usize).min(nb);
     // fwd[j][b]: the least cost of a partial route leaving node j in bucket b.
     let mut fwd = vec![vec![f64::INFINITY; nb + 1]; n];
     let mut direct = f64::INFINITY;
@@ -370,8 +381,7 @@ pub(crate) fn node_bounds(
 #[allow(clippy::too_many_arguments)]
 fn dfs(
     cx: &Ctx,
-    comp: &[Vec<f64>],
-    grid: (Secs, Secs, usize),
+    comp: &Completion,
     entry: usize,
     (loc, t, cost, cap): (usize, Secs, f64, f64),
     (visited, odd): (u128, u128),
@@ -380,7 +390,6 @@ fn dfs(
     path: &mut Vec<Stop>,
     out: &mut Vec<Route>,
 ) -> bool {
-    let (t0, bucket, nb) = grid;
     cx.calls.set(cx.calls.get() + 1);
     if cx.calls.get() > MAX_CALLS
         || (cx.calls.get().is_multiple_of(4096) && cx.deadline.is_some_and(|d| Instant::now() >= d))
@@ -413,9 +422,7 @@ fn dfs(
             };
             let (paid, odd) = cx.sr.visit(odd, e);
             let c = c + paid;
-            // The bucket that holds g (its start is ≤ g).
-            let gb = (((g - t0) / bucket).max(0) as usize).min(nb);
-            if cost + c + comp[j][gb] > threshold {
+            if cost + c + comp.after(j, g) > threshold {
                 continue;
             }
             path.push(Stop {
@@ -426,7 +433,6 @@ fn dfs(
             let ok = dfs(
                 cx,
                 comp,
-                grid,
                 entry,
                 (l, g, cost + c, b),
                 (visited | 1u128 << e, odd),
