@@ -210,6 +210,40 @@ fn the_bound_is_below_the_mips_proven_optimum_on_generated_trips() {
     assert!(raised > 0, "the cuts never raised the root bound");
 }
 
+#[test]
+fn decremental_memory_reaches_the_full_memorys_root_lp() {
+    // Elementary pricing by decremental state-space relaxation and with
+    // the whole memory find the same least reduced costs, so the root's
+    // column generation converges to the same LP value.
+    let mut grew = 0;
+    for (k, events) in [8usize, 10, 12, 14].into_iter().enumerate() {
+        for seed in 0..3u64 {
+            let trip = generate(&GenParams::new(events, 0, 700 + 10 * k as u64 + seed));
+            let inst = prepare(&trip).expect("compiles");
+            let what = format!("N={events} seed {seed}");
+            let lp = |dssr: bool| {
+                let opts = CgOptions {
+                    enumerate: 0,
+                    dssr,
+                    ..CgOptions::default()
+                };
+                let warm = bfd::bfd_route(&inst);
+                let cg = root(&inst, &warm, None, &opts, &AtomicBool::new(false));
+                assert!(cg.converged, "{what} (dssr {dssr}): {:?}", cg.note);
+                (cg.lp.expect("an LP value"), cg.labels)
+            };
+            let ((on, labels_on), (off, labels_off)) = (lp(true), lp(false));
+            assert!(
+                (on - off).abs() <= 1e-6 * off.abs().max(1e-3),
+                "{what}: root LP {on} with the decremental memory, {off} without"
+            );
+            grew += usize::from(labels_on > labels_off);
+            eprintln!("{what}: LP {on:.6}; labels {labels_on} (decremental) vs {labels_off}");
+        }
+    }
+    eprintln!("the decremental memory took more labels on {grew} of 12 trips");
+}
+
 /// True when every flexible stop of `route` is among the nodes `allowed`
 /// keeps for its segment and no drive between two of them is `banned`
 /// (segments counted by the skeleton's stops).
@@ -391,45 +425,53 @@ fn a_listing_within_part_of_the_gap_still_bounds_the_optimum() {
 
 /// Branch-and-price alone (no listing, no MIP): from the BFD plan it finds
 /// the enumerated optimum of the tiny trips and proves it where its tree
-/// closes; its bound is never above the optimum.
+/// closes; its bound is never above the optimum. Both with strong
+/// branching (the default) and with the fixed order of candidates.
 #[test]
 fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
-    let (mut feasible, mut closed, mut branched) = (0, 0, 0);
-    for Tiny { seed, inst, f, .. } in feasible_tiny_trips() {
-        feasible += 1;
-        let what = format!("tiny {seed}");
-        let warm = bfd::bfd_route(&inst);
-        let cost = evaluate(&inst, &warm);
-        let upper = cost.feasible().then_some(cost.objective);
-        let opts = CgOptions {
-            enumerate: 0,
-            max_nodes: 500,
-            ..CgOptions::default()
-        };
-        let out = branch_and_price(&inst, &warm, upper, &opts, &AtomicBool::new(false));
-        let b = out
-            .bound
-            .unwrap_or_else(|| panic!("{what}: no bound: {:?}", out.note));
-        assert!(b <= f + 1e-9, "{what}: bound {b} above the optimum {f}");
-        let found = out
-            .plan
-            .as_ref()
-            .map_or(upper.unwrap_or(f64::INFINITY), |p| p.1.objective);
-        assert!(found >= f - 1e-9, "{what}: a plan below the optimum");
-        if let Some((route, c)) = &out.plan {
-            assert_eq!(evaluate(&inst, route).objective, c.objective, "{what}");
+    for strong in [CgOptions::default().strong, 0] {
+        let (mut feasible, mut closed, mut branched, mut nodes) = (0, 0, 0, 0);
+        for Tiny { seed, inst, f, .. } in feasible_tiny_trips() {
+            feasible += 1;
+            let what = format!("tiny {seed} (strong {strong})");
+            let warm = bfd::bfd_route(&inst);
+            let cost = evaluate(&inst, &warm);
+            let upper = cost.feasible().then_some(cost.objective);
+            let opts = CgOptions {
+                enumerate: 0,
+                max_nodes: 500,
+                strong,
+                ..CgOptions::default()
+            };
+            let out = branch_and_price(&inst, &warm, upper, &opts, &AtomicBool::new(false));
+            let b = out
+                .bound
+                .unwrap_or_else(|| panic!("{what}: no bound: {:?}", out.note));
+            assert!(b <= f + 1e-9, "{what}: bound {b} above the optimum {f}");
+            let found = out
+                .plan
+                .as_ref()
+                .map_or(upper.unwrap_or(f64::INFINITY), |p| p.1.objective);
+            assert!(found >= f - 1e-9, "{what}: a plan below the optimum");
+            if let Some((route, c)) = &out.plan {
+                assert_eq!(evaluate(&inst, route).objective, c.objective, "{what}");
+            }
+            branched += usize::from(out.tree.0 > 0);
+            nodes += out.tree.0;
+            if out.proven {
+                closed += 1;
+                assert!(
+                    (found - f).abs() <= 1e-6 * f.abs().max(1e-3),
+                    "{what}: proven {found} but the optimum is {f}"
+                );
+            }
         }
-        branched += usize::from(out.tree.0 > 0);
-        if out.proven {
-            closed += 1;
-            assert!(
-                (found - f).abs() <= 1e-6 * f.abs().max(1e-3),
-                "{what}: proven {found} but the optimum is {f}"
-            );
-        }
+        eprintln!(
+            "strong {strong}: {feasible} feasible, {closed} proven by branch-and-price, \
+             {branched} branched, {nodes} nodes"
+        );
+        assert!(feasible >= 20, "{feasible} feasible");
+        assert!(branched >= 1, "no trip needed branching");
+        assert!(10 * closed >= 9 * feasible, "{closed} of {feasible} proven");
     }
-    eprintln!("{feasible} feasible, {closed} proven by branch-and-price, {branched} branched");
-    assert!(feasible >= 20, "{feasible} feasible");
-    assert!(branched >= 1, "no trip needed branching");
-    assert!(10 * closed >= 9 * feasible, "{closed} of {feasible} proven");
 }

@@ -13,6 +13,7 @@ use std::time::Instant;
 
 use super::cg::{self, CgOptions, CgOutcome};
 use super::column::{self, Column, Key};
+use super::master::{self, Layout};
 use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop};
 use crate::instance::Instance;
@@ -95,7 +96,7 @@ pub fn solve(
     let mut heap = BinaryHeap::new();
     let mut order = 0;
     let mut stuck: Vec<f64> = Vec::new();
-    match split(&full, &pool, &root.x) {
+    match split(inst, &full, &pool, &root.x, root.lp, ub, opts) {
         Some(children) => push(&mut heap, &mut order, children, root_bound),
         None => stuck.push(root_bound),
     }
@@ -131,7 +132,8 @@ pub fn solve(
         if out.proven || out.infeasible || done(b, ub) {
             continue;
         }
-        let children = split(&narrowed(open.segs.clone(), &out), &out.pool, &out.x);
+        let narrow = narrowed(open.segs.clone(), &out);
+        let children = split(inst, &narrow, &out.pool, &out.x, out.lp, ub, opts);
         for c in std::mem::take(&mut out.pool) {
             if seen.insert(c.key()) {
                 pool.push(c);
@@ -187,12 +189,66 @@ fn node_bound(out: &CgOutcome) -> Option<f64> {
     }
 }
 
+/// What a branching decision splits on: the kind (see [`split`]) and its key.
+type Candidate = (usize, (usize, usize, usize));
+
 /// The two parts the LP solution `x` (over the first columns of `cols`)
-/// is split into, each as restricted segments: by the most fractional of,
-/// in turn, an event's segment, its place there, its charging there, the
-/// closer's charging and the closer's place. `None` when all of these are
-/// whole (routes that differ only in order), or the LP used no route.
-fn split(segs: &[Segment], cols: &[Column], x: &[f64]) -> Option<Vec<Vec<Segment>>> {
+/// is split into, each as restricted segments. Without strong branching
+/// (`strong` ≤ 1): by the most fractional of, in turn, an event's segment,
+/// its place there, its charging there, the closer's charging and the
+/// closer's place. With it: of the `strong` most fractional of all of
+/// these, the one whose two parts' restricted master LPs (over the columns
+/// of `cols` that fit them) rise most above `parent`, the product of the
+/// two rises (Achterberg's product score), each capped at `ub`. `None`
+/// when all of these are whole (routes that differ only in order), or the
+/// LP used no route.
+#[allow(clippy::too_many_arguments)]
+fn split(
+    inst: &Instance,
+    segs: &[Segment],
+    cols: &[Column],
+    x: &[f64],
+    parent: Option<f64>,
+    ub: f64,
+    opts: &CgOptions,
+) -> Option<Vec<Vec<Segment>>> {
+    let cands = candidates(segs, cols, x);
+    let first = cands.first()?;
+    let (Some(parent), true) = (parent, opts.strong > 1 && cands.len() > 1) else {
+        let (kind, (a, b, c)) = first.1;
+        return Some(children(segs, kind, a, b, c));
+    };
+    let mut by_share = cands.clone();
+    by_share.sort_by(|a, b| b.0.total_cmp(&a.0).then_with(|| a.1.cmp(&b.1)));
+    let lay = Layout::new(inst, segs, opts.caps);
+    let mut best: Option<(f64, Vec<Vec<Segment>>)> = None;
+    for &(_, (kind, (a, b, c))) in by_share.iter().take(opts.strong) {
+        let kids = children(segs, kind, a, b, c);
+        let rise = |part: &[Segment]| {
+            let fit: Vec<Column> = cols
+                .iter()
+                .filter(|c| column::fits(&part[c.seg], c))
+                .cloned()
+                .collect();
+            let v = master::solve(inst, &lay, &fit, false, STRONG_LP_S, &[])
+                .map_or(ub, |m| m.value.min(ub));
+            (v - parent).max(1e-9)
+        };
+        let score = rise(&kids[0]) * rise(&kids[1]);
+        if best.as_ref().is_none_or(|b| score > b.0) {
+            best = Some((score, kids));
+        }
+    }
+    best.map(|b| b.1)
+}
+
+/// Seconds one strong-branching LP may take at most.
+const STRONG_LP_S: f64 = 1.0;
+
+/// The fractional shares of `x`, each with how fractional it is
+/// (min(v, 1 − v)), in [`split`]'s order: by kind, then the most
+/// fractional first.
+fn candidates(segs: &[Segment], cols: &[Column], x: &[f64]) -> Vec<(f64, Candidate)> {
     // Shares keyed by what they decide, in a fixed order.
     let mut share: [BTreeMap<(usize, usize, usize), f64>; 5] = Default::default();
     for (c, &v) in cols.iter().zip(x) {
@@ -223,19 +279,17 @@ fn split(segs: &[Segment], cols: &[Column], x: &[f64]) -> Option<Vec<Vec<Segment
             *share[4].entry((s, st.loc as usize, 0)).or_default() += v;
         }
     }
+    let mut out = Vec::new();
     for (kind, m) in share.iter().enumerate() {
-        let pick = m
+        let mut part: Vec<(f64, Candidate)> = m
             .iter()
             .filter(|&(_, &v)| v > EPS && v < 1.0 - EPS)
-            .max_by(|a, b| {
-                let f = |v: f64| v.min(1.0 - v);
-                f(*a.1).total_cmp(&f(*b.1)).then_with(|| b.0.cmp(a.0))
-            });
-        if let Some((&(a, b, c), _)) = pick {
-            return Some(children(segs, kind, a, b, c));
-        }
+            .map(|(&key, &v)| (v.min(1.0 - v), (kind, key)))
+            .collect();
+        part.sort_by(|a, b| b.0.total_cmp(&a.0).then_with(|| a.1.cmp(&b.1)));
+        out.extend(part);
     }
-    None
+    out
 }
 
 /// The two restrictions of `segs` for the chosen share (see [`split`]).

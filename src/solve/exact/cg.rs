@@ -22,6 +22,13 @@ const MAX_CUTS: usize = 128;
 /// Listings tried, each with a quarter of the previous gap.
 const LIST_ATTEMPTS: usize = 3;
 
+/// The whole memory is tried first with this fraction of the label limit.
+const FULL_MEMORY_SHARE: usize = 10;
+
+/// An exact round prices a segment whose last exact call took more labels
+/// than this heuristically once another segment found columns.
+const DEFER_LABELS: usize = 5_000;
+
 /// Integer master solves with no-good rows at most.
 const MAX_NOGOODS: usize = 30;
 
@@ -119,6 +126,11 @@ pub(crate) fn node(
     let mut last: Option<(Vec<f64>, Vec<f64>, f64)> = None;
     // Heuristic pricing while it finds columns, then exact pricing.
     let mut heuristic = true;
+    // Per segment, the events elementary pricing keeps in its memory once
+    // the whole memory took too many labels (`None`: the whole memory).
+    let mut theta: Vec<Option<u128>> = vec![None; segs.len()];
+    // Per segment, the labels of its last exact pricing call.
+    let mut effort = vec![0usize; segs.len()];
     for _ in 0..opts.max_rounds {
         if cancel.load(Ordering::Relaxed) || left(opts) <= 0.0 {
             break;
@@ -133,13 +145,25 @@ pub(crate) fn node(
         out.rounds += 1;
         out.lp = Some(lp.value);
         out.x.clone_from(&lp.x);
-        let mut mins = Vec::with_capacity(segs.len());
+        let mut mins = vec![f64::NAN; segs.len()];
         // Each segment's completion bound at this round's prices (exact rounds).
-        let mut comps: Vec<Option<enumerate::Completion>> = Vec::with_capacity(segs.len());
+        let mut comps: Vec<Option<enumerate::Completion>> = vec![None; segs.len()];
         let mut inexact = Vec::new();
-        let (mut exact, mut added) = (true, 0);
+        // Per segment whose pricing stopped, a relaxation's minimum it had.
+        let mut floor: Vec<Option<f64>> = vec![None; segs.len()];
+        let (mut exact, mut added, mut deferred) = (true, 0, false);
         let t = Instant::now();
-        for s in 0..segs.len() {
+        // An exact round prices the cheap segments first; once they found
+        // columns, the round gives no bound anyway, so the dear ones are
+        // priced heuristically (their exact call waits for a round where
+        // nothing else prices out).
+        let mut order: Vec<usize> = (0..segs.len()).collect();
+        if !heuristic {
+            order.sort_by_key(|&s| effort[s]);
+        }
+        for s in order {
+            let heuristic = heuristic || added > 0 && effort[s] > DEFER_LABELS;
+            deferred |= heuristic;
             let p = lay.prices(inst, segs, s, &lp.duals);
             let labels = if heuristic {
                 opts.heuristic_labels
@@ -154,7 +178,7 @@ pub(crate) fn node(
                 enumerate::completion_bound(inst, &work[s], &p, horizons[s])
             };
             let prune = comp.as_ref().map(|c| (c, lp.duals[s]));
-            let run = |ng: &[u128]| {
+            let run = |ng: &[u128], labels: usize| {
                 let (seg, h) = (&work[s], horizons[s]);
                 pricing::price(
                     inst,
@@ -169,22 +193,53 @@ pub(crate) fn node(
                     prune,
                 )
             };
-            let mut priced = run(&ng);
+            // Elementary routes with the whole memory, within a tenth of
+            // the labels; where that stops, from then on by decremental
+            // state-space relaxation (the memory holds only the events found
+            // repeated so far: fewer labels on long segments, more on short).
+            let elementary = !heuristic && opts.dssr && opts.ng >= 128;
+            let (mut priced, relaxed) = if elementary && theta[s].is_none() && opts.full_first {
+                let first = run(&ng, labels / FULL_MEMORY_SHARE);
+                if first.exact {
+                    (first, None)
+                } else {
+                    out.labels += first.labels;
+                    theta[s] = Some(0);
+                    let (mut priced, relaxed) =
+                        dssr(&run, &mut theta[s], inst.n(), lp.duals[s], labels);
+                    priced.routes.extend(first.routes);
+                    (priced, relaxed)
+                }
+            } else if elementary {
+                dssr(&run, &mut theta[s], inst.n(), lp.duals[s], labels)
+            } else {
+                (run(&ng, labels), None)
+            };
             // Elementary pricing stopped: the ng-route relaxation, weaker
             // but often within the limit, still gives this segment's bound.
             if let (false, false, Some(small)) = (heuristic, priced.exact, &ng_small) {
                 out.labels += priced.labels;
                 let first = std::mem::take(&mut priced.routes);
-                priced = run(small);
+                priced = run(small, labels);
                 priced.routes.extend(first);
+                // Both relaxations' minima bound the elementary one.
+                if let (true, Some(m)) = (priced.exact, relaxed) {
+                    priced.min = priced.min.max(m);
+                }
+            }
+            if !priced.exact {
+                floor[s] = relaxed;
             }
             out.labels += priced.labels;
+            if !heuristic {
+                effort[s] = priced.labels;
+            }
             exact &= priced.exact;
             if !priced.exact {
                 inexact.push(s);
             }
-            mins.push(priced.min);
-            comps.push(comp);
+            mins[s] = priced.min;
+            comps[s] = comp;
             for (rc, entry, flex, close) in priced.routes {
                 if rc - lp.duals[s] >= -1e-9 {
                     continue;
@@ -197,6 +252,10 @@ pub(crate) fn node(
         out.secs[1] += t.elapsed().as_secs_f64();
         if heuristic {
             heuristic = added > 0;
+            continue;
+        }
+        if deferred {
+            heuristic = true;
             continue;
         }
         heuristic = true;
@@ -218,9 +277,10 @@ pub(crate) fn node(
         let mut bounded = true;
         for &s in &inexact {
             lbs[s] = relax(s);
-            match &lbs[s] {
-                Some(b) => mins[s] = b.least,
-                None => bounded = false,
+            match (&lbs[s], floor[s]) {
+                (Some(b), f) => mins[s] = f.map_or(b.least, |f| f.max(b.least)),
+                (None, Some(f)) => mins[s] = f,
+                (None, None) => bounded = false,
             }
         }
         let l = lay.lagrangian(inst, y, &mins);
@@ -414,6 +474,60 @@ pub(crate) fn node(
     }
     out.plan = found;
     out
+}
+
+/// Elementary pricing by decremental state-space relaxation (Righini and
+/// Salani; Boland et al.): ng-routes whose memory is the events of `theta`,
+/// priced again with the repeated events of the best route added until
+/// that route is elementary or prices out against `dual`. The minimum is
+/// then the elementary one; only elementary routes are returned. When a
+/// call stops at the limit (`labels` over all calls), the outcome is
+/// inexact, with the last exact call's minimum beside it (a bound too).
+fn dssr(
+    run: &impl Fn(&[u128], usize) -> pricing::Priced,
+    theta: &mut Option<u128>,
+    n: usize,
+    dual: f64,
+    labels: usize,
+) -> (pricing::Priced, Option<f64>) {
+    let theta = theta.get_or_insert(0);
+    let elementary = |flex: &[Stop]| repeated(flex) == 0;
+    let mut kept = Vec::new();
+    let (mut used, mut relaxed) = (0, None);
+    loop {
+        let mut priced = run(&vec![*theta; n], labels.saturating_sub(used).max(1));
+        used += priced.labels;
+        priced.labels = used;
+        let best = priced
+            .routes
+            .iter()
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|r| (r.0, repeated(&r.2)));
+        priced.routes.retain(|r| elementary(&r.2));
+        priced.routes.append(&mut kept);
+        if !priced.exact {
+            return (priced, relaxed);
+        }
+        match best {
+            Some((rc, rep)) if rep != 0 && rc < dual - 1e-9 && *theta | rep != *theta => {
+                *theta |= rep;
+                relaxed = Some(priced.min);
+                kept = priced.routes;
+            }
+            _ => return (priced, None),
+        }
+    }
+}
+
+/// The events visited more than once among `flex` (bit set).
+fn repeated(flex: &[Stop]) -> u128 {
+    let (mut seen, mut twice) = (0u128, 0u128);
+    for st in flex {
+        let b = 1u128 << st.ev;
+        twice |= seen & b;
+        seen |= b;
+    }
+    twice
 }
 
 /// The latest closing arrival considered per segment. Without a deadline at

@@ -18,6 +18,12 @@ pub struct CgOptions {
     pub heuristic_labels: usize,
     /// ng neighbourhood size (128 and more: elementary routes only).
     pub ng: usize,
+    /// Elementary pricing by decremental state-space relaxation (the
+    /// memory grows with the events found repeated); off: full memory.
+    pub dssr: bool,
+    /// With `dssr`, each segment is priced with the whole memory first
+    /// (within a tenth of the labels) and decrementally only where that stops.
+    pub full_first: bool,
     /// The smaller neighbourhood a segment is priced with again when its
     /// exact pricing stops at the label limit (0: none).
     pub ng_fallback: usize,
@@ -34,6 +40,9 @@ pub struct CgOptions {
     pub cuts_per_round: usize,
     /// Branch-and-price nodes at most after the root (0: the root only).
     pub max_nodes: usize,
+    /// Strong branching: the branching candidates whose parts' restricted
+    /// master LPs are solved to pick one (0 or 1: the first by the fixed order).
+    pub strong: usize,
     /// The tree stops here (`None`: at `deadline`); the root keeps `deadline`.
     pub tree_deadline: Option<Instant>,
 }
@@ -46,6 +55,8 @@ impl Default for CgOptions {
             max_labels: 50_000,
             heuristic_labels: 5_000,
             ng: 128,
+            dssr: true,
+            full_first: true,
             ng_fallback: 8,
             keep: 20,
             deadline: None,
@@ -53,6 +64,7 @@ impl Default for CgOptions {
             cut_rounds: 0,
             cuts_per_round: 16,
             max_nodes: 100_000,
+            strong: 16,
             tree_deadline: None,
         }
     }

@@ -118,6 +118,11 @@ struct Label {
 
 const ROOT: u32 = u32::MAX;
 
+/// Labels that can at best tie with the pruning threshold are dropped too
+/// (a tie prices nothing out); the minimum reported is then at most the
+/// threshold less this.
+const TIE: f64 = 1e-9;
+
 /// Prices segment `seg` with coefficients `p`; `ng` is each event's
 /// neighbourhood (bit set), `horizon` the latest arrival at the closer
 /// considered, `keep` how many routes to return, `max_labels` the limit;
@@ -291,7 +296,7 @@ pub(crate) fn price(
                 let m = (mem & ng[e]) | (1u128 << e) | unreachable(j, g);
                 let (paid, odd) = sr.visit(odd, e);
                 c += paid;
-                if prune.is_some_and(|(comp, t)| c + comp.after(j, g) > t) {
+                if prune.is_some_and(|(comp, t)| c + comp.after(j, g) >= t - TIE) {
                     continue;
                 }
                 if at[j].iter().any(|&o| {
@@ -373,7 +378,7 @@ pub(crate) fn price(
     }
     // Labels dropped by the completion bound end at or above its threshold.
     if let Some((_, t)) = prune {
-        min = min.min(t);
+        min = min.min(t - TIE);
     }
     Priced {
         min,

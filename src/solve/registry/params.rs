@@ -36,14 +36,27 @@ pub(super) fn build_plain(own: &[(String, String)], solver: Built) -> Result<Bui
 }
 
 /// The parameters the exact solver takes.
-pub(super) const EXACT_KEYS: &[&str] =
-    &["share", "nodes", "labels", "heuristic_labels", "elementary"];
+pub(super) const EXACT_KEYS: &[&str] = &[
+    "share",
+    "nodes",
+    "labels",
+    "heuristic_labels",
+    "elementary",
+    "dssr",
+    "strong",
+    "root",
+];
 
 /// The exact solver: `share` of the time for the route master (root and
 /// branch-and-price tree; the root alone has at most 0.6) before the MIP;
 /// `nodes`, the tree's node limit (0: the root only); `labels`, the labels
 /// of one exact pricing call at most; `heuristic_labels`, of a heuristic
-/// one; `elementary`, the most events priced with elementary routes.
+/// one; `elementary`, the most events priced with elementary routes;
+/// `dssr`: elementary pricing with the whole memory and by decremental
+/// state-space relaxation where that takes too many labels (`on`, the
+/// default), always decrementally (`always`) or with the whole memory (`off`); `strong`, the
+/// candidates strong branching tries (0: none); `root`, the share of the
+/// time the root alone may use (its listing and integer master included).
 pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError> {
     let mut e = crate::solve::exact::Exact::default();
     for (key, value) in own {
@@ -61,6 +74,21 @@ pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError>
             }
             "elementary" => {
                 e.elementary_max_events = number(key, value, "a whole number of events")?
+            }
+            "root" => {
+                e.cg_share = number(key, value, "a share between 0 and 1")?;
+                if !(0.0..=1.0).contains(&e.cg_share) {
+                    return Err(bad(key, value, "a share between 0 and 1"));
+                }
+            }
+            "strong" => e.cg.strong = number(key, value, "a whole number of candidates")?,
+            "dssr" => {
+                (e.cg.dssr, e.cg.full_first) = match value.to_ascii_lowercase().as_str() {
+                    "on" => (true, true),
+                    "always" => (true, false),
+                    "off" => (false, false),
+                    _ => return Err(bad(key, value, "on, always or off")),
+                }
             }
             _ => return Err(unknown(key, EXACT_KEYS)),
         }
