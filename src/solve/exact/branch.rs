@@ -199,7 +199,8 @@ type Candidate = (usize, (usize, usize, usize));
 /// closer's place. With it: of the `strong` most fractional of all of
 /// these, the one whose two parts' restricted master LPs (over the columns
 /// of `cols` that fit them) rise most above `parent`, the product of the
-/// two rises (Achterberg's product score), each capped at `ub`. `None`
+/// two rises (Achterberg's product score), each capped at `ub`; past the
+/// tree's deadline only the first of them is tried. `None`
 /// when all of these are whole (routes that differ only in order), or the
 /// LP used no route.
 #[allow(clippy::too_many_arguments)]
@@ -221,8 +222,15 @@ fn split(
     let mut by_share = cands.clone();
     by_share.sort_by(|a, b| b.0.total_cmp(&a.0).then_with(|| a.1.cmp(&b.1)));
     let lay = Layout::new(inst, segs, opts.caps);
+    let deadline = opts.tree_deadline.or(opts.deadline);
     let mut best: Option<(f64, Vec<Vec<Segment>>)> = None;
     for &(_, (kind, (a, b, c))) in by_share.iter().take(opts.strong) {
+        let left = deadline.map_or(STRONG_LP_S, |d| {
+            d.saturating_duration_since(Instant::now()).as_secs_f64()
+        });
+        if left <= 0.0 && best.is_some() {
+            break;
+        }
         let kids = children(segs, kind, a, b, c);
         let rise = |part: &[Segment]| {
             let fit: Vec<Column> = cols
@@ -230,7 +238,7 @@ fn split(
                 .filter(|c| column::fits(&part[c.seg], c))
                 .cloned()
                 .collect();
-            let v = master::solve(inst, &lay, &fit, false, STRONG_LP_S, &[])
+            let v = master::solve(inst, &lay, &fit, false, STRONG_LP_S.min(left), &[])
                 .map_or(ub, |m| m.value.min(ub));
             (v - parent).max(1e-9)
         };
