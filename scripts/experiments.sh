@@ -20,6 +20,9 @@
 #   WALL="1 15"        the equal-wall-time views of Fig. 5, seconds
 #   THREADS=           worker threads (default: one per core)
 #   EVPLAN=            the binary (default: cargo build --release, then target/release/evplan)
+#   TSPTW=../shared/benchmarks/tsptw   the TSPTW benchmark folder (experiment
+#                      `tsptw`; skipped with a note when it is not there)
+#   TSPTW_MAX_NODES=101                its largest instances (for a smoke run)
 #   SHARD=K/N, MERGE=N see above
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,7 +32,9 @@ OUT="${OUT:-docs/experiments}"
 DOC="${DOC-docs/experiments.md}"
 ITERATIONS="${ITERATIONS:-300}"
 WALL="${WALL:-1 15}"
-EXPERIMENTS="tenure dod repair colony aco-grid final"
+TSPTW="${TSPTW:-../shared/benchmarks/tsptw}"
+TSPTW_MAX_NODES="${TSPTW_MAX_NODES:-101}"
+EXPERIMENTS="tenure dod repair colony aco-grid tsptw final"
 ONLY="${ONLY:-$EXPERIMENTS}"
 
 if [ -z "${EVPLAN:-}" ]; then
@@ -70,14 +75,31 @@ merge() {
 
 for name in $ONLY; do
     case "$name" in
-        tenure | dod | repair | colony | aco-grid | final) ;;
+        tenure | dod | repair | colony | aco-grid | tsptw | final) ;;
         *) echo "unknown experiment '$name' (known: $EXPERIMENTS)" >&2; exit 2 ;;
     esac
 done
 
+# tsptw: the first Dumas instance of every class up to TSPTW_MAX_NODES
+# nodes. A few minutes, so neither resumable nor sharded: it runs whole,
+# without SHARD or at the MERGE.
+tsptw() {
+    local dir="$OUT/tsptw"
+    if [ ! -d "$TSPTW" ]; then
+        echo "note: no TSPTW benchmark folder at $TSPTW (set TSPTW=): tsptw skipped" >&2
+        return
+    fi
+    echo "== tsptw -> $dir"
+    "$EVPLAN" bench --tsptw "$TSPTW" --sets dumas --max-nodes "$TSPTW_MAX_NODES" --per-class 1 \
+        --solvers bfd,tabu,alns,aco --iterations "$ITERATIONS" --seed 1 --threads 1 --no-peer \
+        --quiet --out "$dir"
+}
+
 if [ -n "${MERGE:-}" ]; then
     for name in $ONLY; do
-        if [ "$name" = final ]; then
+        if [ "$name" = tsptw ]; then
+            tsptw
+        elif [ "$name" = final ]; then
             merge final
             for t in $WALL; do merge "final-${t}s"; done
         else
@@ -97,6 +119,7 @@ else
                 --sizes "$(sizes 10,20,30,60,120)" ;;
             aco-grid) run aco-grid --experiment aco-grid --solvers tabu:iterations=1000 \
                 --sizes "$(sizes 10,30,60)" --iterations "$ITERATIONS" ;;
+            tsptw) [ -n "${SHARD:-}" ] || tsptw ;;
             final)
                 run final --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
                     --iterations "$ITERATIONS"

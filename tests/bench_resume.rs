@@ -202,6 +202,94 @@ fn tables_are_filled_from_the_result_folders_and_bad_markers_named() {
     assert!(err.contains("line 2, field `column`"), "{err}");
 }
 
+#[test]
+fn a_settings_sweep_table_ranks_its_rows_and_a_tsptw_table_reads_its_summary() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let run = tmp.path().join("run");
+    ok(&evplan(RUN, &["--out", out(&run)]));
+    let summary = read(&run, "summary.csv");
+    let mean = |solver: &str| -> f64 {
+        let v: Vec<f64> = summary
+            .lines()
+            .filter(|l| l.split(',').nth(1) == Some(solver))
+            .map(|l| {
+                l.split(',')
+                    .nth(10)
+                    .expect("q_lb")
+                    .parse()
+                    .expect("a number")
+            })
+            .collect();
+        100.0 * v.iter().sum::<f64>() / v.len() as f64
+    };
+    let (hi, lo) = if mean("tabu") >= mean("bfd") {
+        ("tabu", "bfd")
+    } else {
+        ("bfd", "tabu")
+    };
+    let doc = tmp.path().join("doc.md");
+    std::fs::write(
+        &doc,
+        "<!-- table run mean_quality_lb rows=solvers best=1 -->\n<!-- /table -->\n",
+    )
+    .expect("doc");
+    ok(&evplan(&["bench", "--fill-tables", out(&doc)], &[]));
+    let text = read(tmp.path(), "doc.md");
+    let head = "| solver | N = 6 | N = 12 | mean |\n|---|---|---|---|\n";
+    assert!(text.contains(head), "{text}");
+    let first = format!("{head}| {hi} | ");
+    assert!(text.contains(&first), "{first}\n{text}");
+    let last = format!("| worst: {lo} | ");
+    assert!(text.contains(&last), "{last}\n{text}");
+    assert!(
+        text.contains(&format!("| {:.2} |\n<!-- /table -->", mean(lo))),
+        "{text}"
+    );
+    std::fs::write(
+        &doc,
+        "<!-- table run mean_quality_lb best=2 -->\n<!-- /table -->\n",
+    )
+    .expect("doc");
+    let o = evplan(&["bench", "--fill-tables", out(&doc)], &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("line 1, field `best`"));
+
+    // A TSPTW folder: a row per node count, the gap with the feasible count.
+    let tsptw = tmp.path().join("tsptw");
+    std::fs::create_dir_all(&tsptw).expect("dir");
+    std::fs::write(
+        tsptw.join("tsptw_summary.csv"),
+        "set,nodes,solver,instances,feasible_share,mean_gap_pct,median_gap_pct,at_best_share,mean_wall_s,verify_failures\n\
+         dumas,21,bfd,5,0.8000,10.457,5.512,0.2000,0.0001,0\n\
+         dumas,21,alns,5,1.0000,0.000,0.000,1.0000,0.7829,0\n",
+    )
+    .expect("summary");
+    std::fs::write(
+        &doc,
+        "<!-- table tsptw mean_gap_pct solvers=alns|bfd -->\n<!-- /table -->\n<!-- table tsptw at_best -->\n<!-- /table -->\n",
+    )
+    .expect("doc");
+    ok(&evplan(&["bench", "--fill-tables", out(&doc)], &[]));
+    let text = read(tmp.path(), "doc.md");
+    assert!(
+        text.contains("| nodes | instances | alns | bfd |\n|---|---|---|---|\n| 21 | 5 | 0.00 (5/5) | 10.46 (4/5) |"),
+        "{text}"
+    );
+    assert!(text.contains("| 21 | 5 | 1/5 | 5/5 |"), "{text}");
+    std::fs::write(
+        &doc,
+        "<!-- table tsptw mean_quality_lb -->\n<!-- /table -->\n",
+    )
+    .expect("doc");
+    let o = evplan(&["bench", "--fill-tables", out(&doc)], &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("line 1, field `column`") && err.contains("TSPTW"),
+        "{err}"
+    );
+}
+
 /// `meta.toml` with one line changed (the line must be there).
 fn edit_meta(dir: &Path, from: &str, to: &str) {
     let meta = read(dir, "meta.toml");

@@ -1,5 +1,5 @@
 //! A small run of `scripts/experiments.sh` (what `make experiments` runs):
-//! one trip of 6 events per experiment, every folder gets its files and a
+//! one trip of 6 events per experiment (and the 21-node TSPTW instances), every folder gets its files and a
 //! `meta.toml`, the tables of the document are filled, and running it again
 //! resumes each folder (nothing is run twice, the files stay the same).
 
@@ -15,6 +15,7 @@ fn smoke(out: &Path, doc: &Path) -> String {
         .env("ITERATIONS", "5")
         .env("WALL", "0.2")
         .env("THREADS", "1")
+        .env("TSPTW_MAX_NODES", "21")
         .env("OUT", out)
         .env("DOC", doc)
         .output()
@@ -53,6 +54,19 @@ fn the_experiments_script_runs_every_experiment_fills_the_tables_and_resumes() {
         for file in ["meta.toml", "runs.csv", "summary.csv", "curves.csv"] {
             assert!(dir.join(file).exists(), "{name}/{file}");
         }
+    }
+    // The TSPTW run, where the benchmark folder is beside the checkout.
+    let tsptw = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/tsptw");
+    if tsptw.is_dir() {
+        for file in ["meta.toml", "tsptw_runs.csv", "tsptw_summary.csv"] {
+            assert!(out.join("tsptw").join(file).exists(), "tsptw/{file}");
+        }
+        let summary =
+            std::fs::read_to_string(out.join("tsptw/tsptw_summary.csv")).expect("summary");
+        assert!(
+            summary.lines().any(|l| l.starts_with("dumas,21,alns,")),
+            "{summary}"
+        );
     }
     let table = std::fs::read_to_string(&doc).expect("doc");
     assert!(

@@ -11,6 +11,7 @@ mod generated;
 
 use super::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::bench::chart::{self, ChartSpec, Series};
+use crate::bench::runner::meta::Meta;
 use crate::bench::runner::tsptw_run::{self, TsptwConfig, TsptwRecord};
 use crate::bench::runner::{self, EXPERIMENTS, SolverSpec};
 use crate::bench::tsptw::peer::Peer;
@@ -290,7 +291,14 @@ fn bench_tsptw(args: &BenchArgs, dir: PathBuf, solvers: Vec<SolverSpec>, stop: S
     };
     pb.finish_and_clear();
     let summary = tsptw_run::tsptw_summary_csv(&records);
-    let mut ok = write(
+    let mut ok = match Meta::now(config.words()).write(&args.out) {
+        Ok(()) => true,
+        Err(e) => {
+            eprintln!("error: {e}");
+            false
+        }
+    };
+    ok &= write(
         args.out.join("tsptw_runs.csv"),
         &tsptw_run::tsptw_runs_csv(&records),
     );

@@ -13,6 +13,7 @@ use std::sync::Mutex;
 use super::RunRecord;
 use super::csv::{RUNS_HEADER, runs_csv};
 use super::curves::{TRACES_HEADER, TracePoint, traces_csv};
+use super::tsptw_run::TSPTW_SUMMARY_HEADER;
 
 /// The journal of runs in an output folder.
 pub const RUNS_JOURNAL: &str = "runs.journal.csv";
@@ -234,6 +235,46 @@ fn read<T>(
             })
         })
         .collect()
+}
+
+/// One row of a TSPTW run's `tsptw_summary.csv`: a set × node count × solver.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TsptwSummaryRow {
+    /// The benchmark set.
+    pub set: String,
+    /// Nodes, the depot included.
+    pub nodes: usize,
+    /// The solver's label.
+    pub solver: String,
+    /// Instances of this set and size.
+    pub instances: usize,
+    /// The share with a feasible tour.
+    pub feasible_share: f64,
+    /// The mean gap to the best known in %, over the feasible tours.
+    pub mean_gap_pct: Option<f64>,
+    /// The median gap in %, over the feasible tours.
+    pub median_gap_pct: Option<f64>,
+    /// The share at the best known value.
+    pub at_best_share: f64,
+    /// The mean wall time (absent without timings).
+    pub mean_wall_s: Option<f64>,
+}
+
+/// Reads a `tsptw_summary.csv`; a missing file is empty.
+pub fn read_tsptw_summary(path: &Path) -> Result<Vec<TsptwSummaryRow>, JournalError> {
+    read(path, TSPTW_SUMMARY_HEADER, |r| {
+        Ok(TsptwSummaryRow {
+            set: r.text("set")?.to_string(),
+            nodes: r.parse("nodes")?,
+            solver: r.text("solver")?.to_string(),
+            instances: r.parse("instances")?,
+            feasible_share: r.parse("feasible_share")?,
+            mean_gap_pct: r.optional("mean_gap_pct")?,
+            median_gap_pct: r.optional("median_gap_pct")?,
+            at_best_share: r.parse("at_best_share")?,
+            mean_wall_s: r.optional("mean_wall_s")?,
+        })
+    })
 }
 
 /// Reads the runs of a journal (or a `runs.csv`); a missing file is empty.

@@ -23,6 +23,9 @@ use crate::bench::tsptw::{
 use crate::eval::{PlanMeta, Stop, to_plan};
 use crate::solve::{self, StopRule};
 
+/// The header of `tsptw_summary.csv`.
+pub const TSPTW_SUMMARY_HEADER: &str = "set,nodes,solver,instances,feasible_share,mean_gap_pct,median_gap_pct,at_best_share,mean_wall_s,verify_failures";
+
 /// The four sets, in the order of the README.
 pub const SETS: &[&str] = &["dumas", "gendreau", "ohlmann_thomas", "dasilva_urrutia"];
 
@@ -51,6 +54,26 @@ pub struct TsptwConfig {
     pub timings: bool,
     /// A peer solver run after evplan's on every instance, with the same time limit.
     pub peer: Option<Peer>,
+}
+
+impl TsptwConfig {
+    /// The run's settings in words, for `meta.toml`.
+    pub fn words(&self) -> String {
+        let solvers: Vec<&str> = self.solvers.iter().map(|s| s.label.as_str()).collect();
+        format!(
+            "tsptw {}, sets [{}], nodes {:?}..={:?}, per class {:?}, solvers [{}], stop {:?}, seed {}, timings {}, peer {}",
+            self.dir.display(),
+            self.sets.join(", "),
+            self.min_nodes,
+            self.max_nodes,
+            self.per_class,
+            solvers.join(", "),
+            self.stop,
+            self.seed,
+            self.timings,
+            self.peer.as_ref().map_or("none", |p| p.label.as_str()),
+        )
+    }
 }
 
 /// One solver on one instance.
@@ -354,9 +377,7 @@ pub fn tsptw_runs_csv(records: &[TsptwRecord]) -> String {
 /// feasible, mean and median gap (%) over the feasible plans, the share at
 /// the best known value, the mean wall time and the verifier failures.
 pub fn tsptw_summary_csv(records: &[TsptwRecord]) -> String {
-    let mut s = String::from(
-        "set,nodes,solver,instances,feasible_share,mean_gap_pct,median_gap_pct,at_best_share,mean_wall_s,verify_failures\n",
-    );
+    let mut s = format!("{TSPTW_SUMMARY_HEADER}\n");
     let mut keys: Vec<(String, usize, String)> = Vec::new();
     for r in records {
         let k = (r.set.clone(), r.nodes, r.solver.clone());
