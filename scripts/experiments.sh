@@ -17,7 +17,9 @@
 #   ONLY="tenure dod"  only these experiments (default: all, see EXPERIMENTS)
 #   SIZES=...          override every experiment's sizes (for a smoke run)
 #   ITERATIONS=300     the iteration budget of the per-iteration figures
-#   WALL="1 15"        the equal-wall-time views of Fig. 5, seconds
+#   WALL="1 15:20"     the equal-wall-time views of Fig. 5: seconds, and
+#                      after a colon the trips per size when not TRIPS (the
+#                      15 s view of 100 trips is ~34 CPU-hours; docs/decisions.md)
 #   THREADS=           worker threads (default: one per core)
 #   EVPLAN=            the binary (default: cargo build --release, then target/release/evplan)
 #   TSPTW=../shared/benchmarks/tsptw   the TSPTW benchmark folder (experiment
@@ -31,7 +33,7 @@ TRIPS="${TRIPS:-100}"
 OUT="${OUT:-docs/experiments}"
 DOC="${DOC-docs/experiments.md}"
 ITERATIONS="${ITERATIONS:-300}"
-WALL="${WALL:-1 15}"
+WALL="${WALL:-1 15:20}"
 TSPTW="${TSPTW:-../shared/benchmarks/tsptw}"
 TSPTW_MAX_NODES="${TSPTW_MAX_NODES:-101}"
 EXPERIMENTS="tenure dod repair colony aco-grid tsptw final"
@@ -61,8 +63,25 @@ run() {
         extra+=(--resume-if-same)
     fi
     echo "== $name -> $dir ${extra[*]:-}"
-    "$EVPLAN" bench "$@" --trips "$TRIPS" --seed 1 ${THREADS:+--threads "$THREADS"} \
-        --out "$dir" "${extra[@]}"
+    "$EVPLAN" bench "$@" --trips "${VIEW_TRIPS:-$TRIPS}" --seed 1 ${THREADS:+--threads "$THREADS"} \
+        ${REFERENCE:+--reference "$REFERENCE"} --out "$dir" "${extra[@]}"
+}
+
+# others VIEW: the folders of the other views of Fig. 5 than VIEW, comma-separated.
+others() {
+    local w list=()
+    for w in final $(for v in $WALL; do echo "final-${v%%:*}s"; done); do
+        [ "$w" = "$1" ] || list+=("$OUT/$w")
+    done
+    (IFS=,; echo "${list[*]}")
+}
+
+# complete: true when every view of Fig. 5 has its finished runs.csv.
+complete() {
+    local w
+    for w in final $(for v in $WALL; do echo "final-${v%%:*}s"; done); do
+        [ -f "$OUT/$w/runs.csv" ] || return 1
+    done
 }
 
 # merge NAME: joins OUT/1-of-N/NAME ... OUT/N-of-N/NAME into OUT/NAME.
@@ -70,7 +89,8 @@ merge() {
     local name="$1" parts=()
     for k in $(seq 1 "$MERGE"); do parts+=("$OUT/$k-of-$MERGE/$name"); done
     echo "== merge $name"
-    "$EVPLAN" bench --merge "$(IFS=,; echo "${parts[*]}")" --out "$OUT/$name"
+    "$EVPLAN" bench --merge "$(IFS=,; echo "${parts[*]}")" ${REFERENCE:+--reference "$REFERENCE"} \
+        --out "$OUT/$name"
 }
 
 for name in $ONLY; do
@@ -101,7 +121,12 @@ if [ -n "${MERGE:-}" ]; then
             tsptw
         elif [ "$name" = final ]; then
             merge final
-            for t in $WALL; do merge "final-${t}s"; done
+            for view in $WALL; do merge "final-${view%%:*}s"; done
+            # Then each view scored against the best of all (see below).
+            REFERENCE="$(others final)" merge final
+            for view in $WALL; do
+                REFERENCE="$(others "final-${view%%:*}s")" merge "final-${view%%:*}s"
+            done
         else
             merge "$name"
         fi
@@ -123,10 +148,26 @@ else
             final)
                 run final --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
                     --iterations "$ITERATIONS"
-                for t in $WALL; do
-                    run "final-${t}s" --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
-                        --time-limit "$t"
+                for view in $WALL; do
+                    t="${view%%:*}"
+                    VIEW_TRIPS="$( [ "$view" = "$t" ] || echo "${view#*:}")" \
+                        run "final-${t}s" --experiment final \
+                        --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" --time-limit "$t"
                 done
+                # The reference f(b) of every view: the best of all views'
+                # runs of the trip (the longer ones too), proven where a MIP
+                # run proved it. The runs are done: this only scores again.
+                if [ -z "${SHARD:-}" ] && complete; then
+                    REFERENCE="$(others final)" run final --experiment final \
+                        --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" --iterations "$ITERATIONS"
+                    for view in $WALL; do
+                        t="${view%%:*}"
+                        VIEW_TRIPS="$( [ "$view" = "$t" ] || echo "${view#*:}")" \
+                            REFERENCE="$(others "final-${t}s")" run "final-${t}s" \
+                            --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
+                            --time-limit "$t"
+                    done
+                fi
                 ;;
         esac
     done

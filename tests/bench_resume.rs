@@ -375,3 +375,118 @@ fn a_resume_goes_on_across_commits_with_the_same_code_and_refuses_other_code() {
         "{err}"
     );
 }
+
+/// The runs.csv rows of a folder as (size, trip, solver, objective, best,
+/// best_proven, quality).
+fn scored(dir: &Path) -> Vec<(String, String, String, f64, f64, String, f64)> {
+    let runs = read(dir, "runs.csv");
+    let mut lines = runs.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let (size, trip, solver) = (col("size"), col("trip"), col("solver"));
+    let (objective, best, proven, quality) = (
+        col("objective"),
+        col("best"),
+        col("best_proven"),
+        col("quality"),
+    );
+    lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let num = |i: usize| f[i].parse::<f64>().unwrap_or_else(|_| panic!("{l}"));
+            (
+                f[size].to_string(),
+                f[trip].to_string(),
+                f[solver].to_string(),
+                num(objective),
+                num(best),
+                f[proven].to_string(),
+                num(quality),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_run_scored_against_reference_folders_takes_their_best_and_their_proofs() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let short = tmp.path().join("short");
+    let long = tmp.path().join("long");
+    let run = |solvers: &str, dir: &Path, extra: &[&str]| {
+        let mut args: Vec<&str> = RUN.to_vec();
+        let at = args
+            .iter()
+            .position(|a| *a == "--solvers")
+            .expect("--solvers")
+            + 1;
+        args[at] = solvers;
+        evplan(&args, &[&["--out", out(dir)], extra].concat())
+    };
+    ok(&run("bfd", &short, &[]));
+    if read(&short, "meta.toml").contains("commit = \"unknown\"") {
+        // Built outside a git checkout: no code to resume by, nothing to test.
+        return;
+    }
+    ok(&run("tabu:iterations=300,mip:max_n=6", &long, &[]));
+    let alone = scored(&short);
+    assert!(
+        alone.iter().all(|r| r.6 == 1.0),
+        "bfd alone is its own best"
+    );
+
+    // Scored against the longer runs: every trip's best known is the
+    // better of the two folders', proven where the MIP proved it.
+    ok(&run(
+        "bfd",
+        &short,
+        &["--resume", "--reference", out(&long)],
+    ));
+    let against = scored(&short);
+    let reference = scored(&long);
+    assert_eq!(against.len(), alone.len());
+    let mut lower = 0;
+    for r in &against {
+        let theirs = reference
+            .iter()
+            .filter(|l| (&l.0, &l.1) == (&r.0, &r.1))
+            .map(|l| l.3)
+            .fold(f64::INFINITY, f64::min);
+        let best = r.3.min(theirs);
+        assert!(
+            (r.4 - best).abs() <= 1e-9 * best.abs().max(1.0),
+            "{r:?} vs {best}"
+        );
+        assert_eq!(r.5, if r.0 == "6" { "true" } else { "false" }, "{r:?}");
+        if r.4 < r.3 - 1e-9 {
+            lower += 1;
+            assert!(r.6 < 1.0, "{r:?}");
+        }
+    }
+    assert!(lower > 0, "tabu beats bfd on some trip: {against:?}");
+    let meta = read(&short, "meta.toml");
+    assert!(meta.contains("reference = ["), "{meta}");
+    let summary = read(&short, "summary.csv");
+    let header: Vec<&str> = summary.lines().next().expect("header").split(',').collect();
+    let at = header
+        .iter()
+        .position(|h| *h == "best_proven_share")
+        .expect("best_proven_share");
+    let shares: Vec<&str> = summary
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(at).expect("a share"))
+        .collect();
+    assert_eq!(shares, ["1.0000", "0.0000"], "{summary}");
+
+    // A reference of other trips (as many days) is refused naming the file
+    // and the field.
+    let other = tmp.path().join("other");
+    ok(&run("bfd", &other, &["--days", "2"]));
+    let o = run("bfd", &short, &["--reference", out(&other)]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("meta.toml") && err.contains("`config`") && err.contains("days"),
+        "{err}"
+    );
+}

@@ -74,6 +74,18 @@ fn the_experiments_script_runs_every_experiment_fills_the_tables_and_resumes() {
         "{table}"
     );
     assert!(table.contains("| 6 | "), "{table}");
+    // Each view of Fig. 5 is scored against the others too.
+    for (view, other) in [("final", "final-0.2s"), ("final-0.2s", "final")] {
+        let meta = std::fs::read_to_string(out.join(view).join("meta.toml")).expect("meta");
+        let reference = meta
+            .lines()
+            .find(|l| l.starts_with("reference = "))
+            .unwrap_or_else(|| panic!("{view}: no reference in {meta}"));
+        assert!(
+            reference.contains(&format!("{other}\"")),
+            "{view}: {reference}"
+        );
+    }
     let runs = std::fs::read_to_string(out.join("final/runs.csv")).expect("runs");
 
     let again = smoke(&out, &doc);

@@ -34,7 +34,7 @@ mod stats;
 pub mod tables;
 pub mod tsptw_run;
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
@@ -42,7 +42,7 @@ use rayon::prelude::*;
 
 pub use csv::{runs_csv, summary_csv, write_runs_csv, write_summary_csv};
 pub use presets::{EXPERIMENTS, experiment};
-pub use shard::{MergeError, Outcome, Shard, config_words, merge, order, resume};
+pub use shard::{MergeError, Outcome, Shard, config_words, merge, order, reference_bests, resume};
 pub use spec::{RUN_PARAMS, SolverSpec, SpecError};
 pub use stats::{Stats, quality, summarise};
 
@@ -214,16 +214,83 @@ pub fn offset(inst: &Instance) -> f64 {
 
 /// Sets best known and quality of the runs of one trip (see the module docs).
 pub fn score(runs: &mut [RunRecord]) {
+    let (best, proven) = trip_best(runs.iter()).map_or((None, false), |(b, p)| (Some(b), p));
+    set_best(runs.iter_mut(), best, proven);
+}
+
+/// The best known of each trip, by (size, trip seed): the lowest feasible
+/// objective among these runs, and whether a run proved it optimal.
+pub type TripBests = BTreeMap<(usize, u64), (f64, bool)>;
+
+/// The best known of each trip of these runs (see [`TripBests`]).
+pub fn trip_bests(runs: &[RunRecord]) -> TripBests {
+    trip_keys(runs)
+        .into_iter()
+        .filter_map(|k| {
+            trip_best(runs.iter().filter(|r| (r.size, r.trip_seed) == k)).map(|b| (k, b))
+        })
+        .collect()
+}
+
+/// Scores every trip of `runs` against the better of its own best and the
+/// best of the same trip (size and trip seed) in `others`, e.g. longer runs
+/// of the same ensemble: the best known is proven when a run at it proved
+/// optimality, in either.
+pub fn score_against(runs: &mut [RunRecord], others: &TripBests) {
+    let own = trip_bests(runs);
+    for k in trip_keys(runs) {
+        let best = match (own.get(&k), others.get(&k)) {
+            (Some(&a), Some(&b)) => Some(better(a, b)),
+            (a, b) => a.or(b).copied(),
+        };
+        let (best, proven) = best.map_or((None, false), |(b, p)| (Some(b), p));
+        let trip = runs.iter_mut().filter(|r| (r.size, r.trip_seed) == k);
+        set_best(trip, best, proven);
+    }
+}
+
+/// The trips of some runs, by (size, trip seed), each once.
+fn trip_keys(runs: &[RunRecord]) -> Vec<(usize, u64)> {
+    let mut keys: Vec<(usize, u64)> = runs.iter().map(|r| (r.size, r.trip_seed)).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    keys
+}
+
+/// The better of two best knowns of one trip: the lower objective, proven
+/// when a run at it proved optimality (either, when they are the same).
+pub fn better(a: (f64, bool), b: (f64, bool)) -> (f64, bool) {
+    if same(a.0, b.0) {
+        (a.0.min(b.0), a.1 || b.1)
+    } else if a.0 < b.0 {
+        a
+    } else {
+        b
+    }
+}
+
+/// Two objectives equal up to the solvers' tolerance.
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// The lowest feasible objective of some runs of one trip and whether a run
+/// proved it optimal.
+fn trip_best<'a>(runs: impl Iterator<Item = &'a RunRecord> + Clone) -> Option<(f64, bool)> {
     let best = runs
-        .iter()
+        .clone()
         .filter(|r| r.feasible())
         .map(|r| r.objective)
-        .fold(None, |b: Option<f64>, f| Some(b.map_or(f, |b| b.min(f))));
-    let proven = best.is_some_and(|b| {
-        runs.iter()
-            .any(|r| r.status == "optimal" && r.objective <= b + 1e-9 * b.abs().max(1.0))
-    });
-    for r in runs.iter_mut() {
+        .fold(None, |b: Option<f64>, f| Some(b.map_or(f, |b| b.min(f))))?;
+    let proven = runs
+        .into_iter()
+        .any(|r| r.status == "optimal" && r.objective <= best + 1e-9 * best.abs().max(1.0));
+    Some((best, proven))
+}
+
+/// Sets the best known of one trip's runs and their qualities against it.
+fn set_best<'a>(runs: impl Iterator<Item = &'a mut RunRecord>, best: Option<f64>, proven: bool) {
+    for r in runs {
         r.best = best;
         r.best_proven = proven;
         r.quality = match best {

@@ -111,6 +111,12 @@ pub struct BenchArgs {
     /// afresh (saying why); what `make experiments` uses.
     #[arg(long)]
     pub resume_if_same: bool,
+    /// Score the qualities against the best known of the same trips in these result folders
+    /// too (comma-separated, e.g. the longer runs of the same ensemble), not only against
+    /// this run's own; they must be made from the same code (meta.toml `code`). Recorded in
+    /// meta.toml as `reference`.
+    #[arg(long, value_delimiter = ',')]
+    pub reference: Vec<PathBuf>,
     /// Join these shard folders (comma-separated) into --out instead of running.
     #[arg(long, value_delimiter = ',')]
     pub merge: Vec<PathBuf>,

@@ -13,7 +13,7 @@ verify_violations,best,best_proven,quality,offset,quality_lb,error";
 
 /// Header of `summary.csv`.
 pub const SUMMARY_HEADER: &str = "size,solver,runs,feasible_share,optimal_share,errors,verify_failures,\
-mean_quality,median_quality,min_quality,mean_quality_lb,median_quality_lb,best_share,mean_wall_s,median_wall_s,max_wall_s,mean_iterations";
+mean_quality,median_quality,min_quality,mean_quality_lb,median_quality_lb,best_share,best_proven_share,mean_wall_s,median_wall_s,max_wall_s,mean_iterations";
 
 /// A field, quoted when it holds a comma, a quote or a line break.
 pub fn field(s: &str) -> String {
@@ -66,7 +66,7 @@ pub fn summary_csv(stats: &[Stats]) -> String {
     for t in stats {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             t.size,
             field(&t.solver),
             t.runs,
@@ -80,6 +80,7 @@ pub fn summary_csv(stats: &[Stats]) -> String {
             num(Some(t.mean_quality_lb), 6),
             num(Some(t.median_quality_lb), 6),
             num(Some(t.best_share), 4),
+            num(Some(t.best_proven_share), 4),
             num(t.mean_wall_s, 4),
             num(t.median_wall_s, 4),
             num(t.max_wall_s, 4),

@@ -4,7 +4,8 @@
 //!
 //! The commit is read from the git checkout the binary was built from
 //! (`git -C <source folder> rev-parse HEAD`); `dirty` says whether tracked
-//! files differed from it then. `make experiments` builds before it runs,
+//! files of [`CODE_PATHS`] differed from it then (a run's own journals and
+//! the docs do not count). `make experiments` builds before it runs,
 //! so the two describe the code that ran. Without git the commit is
 //! `unknown`.
 //!
@@ -69,6 +70,10 @@ pub struct Meta {
     /// The commits that went on with this run (`--resume`), with the date.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub resumed: Vec<String>,
+    /// The result folders whose best knowns the qualities were scored
+    /// against too (`evplan bench --reference`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reference: Vec<String>,
 }
 
 /// The machine a run was made on.
@@ -89,6 +94,7 @@ impl Meta {
         Meta {
             code: code(&commit),
             resumed: Vec::new(),
+            reference: Vec::new(),
             commit,
             dirty,
             date: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
@@ -185,12 +191,14 @@ fn code(commit: &str) -> BTreeMap<String, String> {
         .collect()
 }
 
-/// The commit of the source checkout and whether it was dirty.
+/// The commit of the source checkout and whether the files of
+/// [`CODE_PATHS`] differed from it.
 fn commit() -> (String, bool) {
     match git(&["rev-parse", "HEAD"]) {
         Some(sha) if !sha.is_empty() => {
-            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
-                .is_none_or(|s| !s.is_empty());
+            let mut args = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+            args.extend(CODE_PATHS);
+            let dirty = git(&args).is_none_or(|s| !s.is_empty());
             (sha, dirty)
         }
         _ => ("unknown".into(), false),

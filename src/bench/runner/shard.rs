@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::curves::TracePoint;
 use super::journal::{self, JournalError, RUNS_JOURNAL, TRACES_JOURNAL};
 use super::meta::Meta;
-use super::{BenchConfig, RunRecord, score};
+use super::{BenchConfig, RunRecord, TripBests, better, score, trip_bests};
 
 /// One of `count` parts of a run: the trips whose index is `index` modulo
 /// `count` (written `K/N`, K from 1).
@@ -169,6 +169,68 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(Meta, Outcome), MergeError> {
     }
     order(&mut out);
     Ok((meta, out))
+}
+
+/// The best known of each trip in the result folders `dirs` (their
+/// `runs.csv`, else their runs journal), to score a run of the same trips
+/// against (`evplan bench --reference`): each must be made from the same
+/// code as `meta`'s run, on trips of as many days.
+pub fn reference_bests(dirs: &[PathBuf], meta: &Meta) -> Result<TripBests, MergeError> {
+    let mut bests = TripBests::new();
+    for dir in dirs {
+        let other = Meta::read(dir)
+            .map_err(MergeError::Meta)?
+            .ok_or_else(|| MergeError::Meta(format!("{}: no meta.toml", dir.display())))?;
+        let mismatch = |why: String| MergeError::Mismatch {
+            path: dir.join("meta.toml"),
+            why,
+        };
+        let code = other.code_differs(meta);
+        if other.code.is_empty() && meta.code.is_empty() {
+            eprintln!(
+                "warning: {} and this run record no code (made outside git): \
+                 they may come from other code",
+                dir.display()
+            );
+        } else if !code.is_empty() {
+            return Err(mismatch(format!(
+                "field `code`: made from other code than this run ({} differ)",
+                code.join(", ")
+            )));
+        }
+        if days(&other.config) != days(&meta.config) {
+            return Err(mismatch(format!(
+                "field `config`: its trips have `days {}`, this run's `days {}`",
+                days(&other.config),
+                days(&meta.config)
+            )));
+        }
+        let path = ["runs.csv", RUNS_JOURNAL]
+            .map(|name| dir.join(name))
+            .into_iter()
+            .find(|p| p.exists())
+            .ok_or_else(|| {
+                MergeError::Meta(format!(
+                    "{}: no runs.csv and no {RUNS_JOURNAL}",
+                    dir.display()
+                ))
+            })?;
+        for (trip, best) in trip_bests(&journal::read_runs(&path)?) {
+            bests
+                .entry(trip)
+                .and_modify(|b| *b = better(*b, best))
+                .or_insert(best);
+        }
+    }
+    Ok(bests)
+}
+
+/// The `days` word of a configuration (see [`config_words`]).
+fn days(config: &str) -> &str {
+    config
+        .split(", ")
+        .find_map(|w| w.strip_prefix("days "))
+        .unwrap_or("")
 }
 
 /// Sorts runs and traces by size, trip, solver (solvers in the order they

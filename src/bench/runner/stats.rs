@@ -41,6 +41,9 @@ pub struct Stats {
     pub median_quality_lb: f64,
     /// Share of the runs with a quality that reached the best known (q ≥ 1 − 1e-9).
     pub best_share: f64,
+    /// Share of the runs whose trip's best known is proven optimal (by a
+    /// run of this folder or of a `--reference` folder).
+    pub best_proven_share: f64,
     /// Mean wall seconds (`None` when timings are off).
     pub mean_wall_s: Option<f64>,
     /// Median wall seconds.
@@ -113,6 +116,7 @@ pub fn summarise(runs: &[RunRecord], sizes: &[usize], solvers: &[String]) -> Vec
                 } else {
                     q.iter().filter(|&&x| x >= 1.0 - 1e-9).count() as f64 / q.len() as f64
                 },
+                best_proven_share: share(&|r| r.best.is_some() && r.best_proven),
                 mean_wall_s: walls.as_ref().map(|w| mean(w)),
                 median_wall_s: walls.as_ref().map(|w| median(w)),
                 max_wall_s: walls

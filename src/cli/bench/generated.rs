@@ -10,7 +10,7 @@ use crate::bench::runner::curves::{self, CurvePoint};
 use crate::bench::runner::journal::{Journal, RUNS_JOURNAL, TRACES_JOURNAL, done_trips};
 use crate::bench::runner::meta::Meta;
 use crate::bench::runner::tables;
-use crate::bench::runner::{self, BenchConfig, Outcome, SolverSpec, Stats};
+use crate::bench::runner::{self, BenchConfig, Outcome, SolverSpec, Stats, TripBests};
 use crate::cli::{EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK};
 use crate::solve::StopRule;
 
@@ -32,6 +32,9 @@ pub(super) fn bench_generated(args: &BenchArgs, solvers: Vec<SolverSpec>, stop: 
     };
     let mut meta = Meta::now(runner::config_words(&config));
     meta.shard = config.shard.map(|s| s.to_string());
+    let Some(reference) = reference(args, &meta) else {
+        return EXIT_BAD_INPUT;
+    };
     let earlier = match start(&args.out, &meta, args.resume, args.resume_if_same) {
         Ok(o) => o,
         Err(e) => {
@@ -73,7 +76,18 @@ pub(super) fn bench_generated(args: &BenchArgs, solvers: Vec<SolverSpec>, stop: 
     all.runs.extend(earlier.runs);
     all.traces.extend(earlier.traces);
     runner::order(&mut all);
-    finish(args, &meta, &all)
+    finish(args, &meta, all, &reference)
+}
+
+/// The best knowns of the `--reference` folders (empty without), or `None`
+/// after saying why they cannot be used.
+fn reference(args: &BenchArgs, meta: &Meta) -> Option<TripBests> {
+    if args.reference.is_empty() {
+        return Some(TripBests::new());
+    }
+    runner::reference_bests(&args.reference, meta)
+        .inspect_err(|e| eprintln!("error: --reference: {e}"))
+        .ok()
 }
 
 /// Prepares the output folder: with `resume`, checks that its run is the
@@ -169,16 +183,26 @@ pub(super) fn merge(args: &BenchArgs) -> i32 {
     };
     meta.shard = None;
     meta.command = std::env::args().collect::<Vec<_>>().join(" ");
+    let Some(reference) = reference(args, &meta) else {
+        return EXIT_BAD_INPUT;
+    };
     if let Err(e) = meta.write(&args.out) {
         eprintln!("error: {e}");
         return EXIT_FAILED;
     }
-    finish(args, &meta, &all)
+    finish(args, &meta, all, &reference)
 }
 
-/// Writes the files of a whole run (runs, traces, curves, summary, charts)
-/// and prints the summary table.
-fn finish(args: &BenchArgs, meta: &Meta, all: &Outcome) -> i32 {
+/// Writes the files of a whole run (runs, traces, curves, summary, charts),
+/// scored against `reference` too (recorded in meta.toml), and prints the
+/// summary table.
+fn finish(args: &BenchArgs, meta: &Meta, mut all: Outcome, reference: &TripBests) -> i32 {
+    runner::score_against(&mut all.runs, reference);
+    if let Err(e) = record_reference(&args.out, &args.reference) {
+        eprintln!("error: {e}");
+        return EXIT_FAILED;
+    }
+    let all = &all;
     let mut sizes: Vec<usize> = all.runs.iter().map(|r| r.size).collect();
     sizes.sort_unstable();
     sizes.dedup();
@@ -351,4 +375,18 @@ fn note_other_code(folders: &[std::path::PathBuf]) {
             Err(e) => eprintln!("note: {e}"),
         }
     }
+}
+
+/// Writes the `--reference` folders into the run's meta.toml (none: the
+/// field goes).
+fn record_reference(out: &Path, reference: &[std::path::PathBuf]) -> Result<(), String> {
+    let Some(mut meta) = Meta::read(out)? else {
+        return Ok(());
+    };
+    let names: Vec<String> = reference.iter().map(|p| p.display().to_string()).collect();
+    if meta.reference != names {
+        meta.reference = names;
+        meta.write(out)?;
+    }
+    Ok(())
 }
