@@ -67,21 +67,29 @@ run() {
         ${REFERENCE:+--reference "$REFERENCE"} --out "$dir" "${extra[@]}"
 }
 
-# others VIEW: the folders of the other views of Fig. 5 than VIEW, comma-separated.
-others() {
-    local w list=()
-    for w in final $(for v in $WALL; do echo "final-${v%%:*}s"; done); do
-        [ "$w" = "$1" ] || list+=("$OUT/$w")
-    done
-    (IFS=,; echo "${list[*]}")
+# views: the folders of Fig. 5, the 300-iteration run and its wall-time views.
+views() {
+    echo final
+    local v
+    for v in $WALL; do echo "final-${v%%:*}s"; done
 }
 
-# complete: true when every view of Fig. 5 has its finished runs.csv.
-complete() {
-    local w
-    for w in final $(for v in $WALL; do echo "final-${v%%:*}s"; done); do
-        [ -f "$OUT/$w/runs.csv" ] || return 1
+# finished NAME: true when OUT/NAME holds a finished run (its runs.csv has
+# every row of its journal; a merged folder has no journal).
+finished() {
+    local dir="$OUT/$1"
+    [ -f "$dir/runs.csv" ] || return 1
+    [ ! -f "$dir/runs.journal.csv" ] ||
+        [ "$(wc -l <"$dir/runs.csv")" = "$(wc -l <"$dir/runs.journal.csv")" ]
+}
+
+# reference [BUT]: the finished views of Fig. 5 other than BUT, comma-separated.
+reference() {
+    local w list=()
+    for w in $(views); do
+        [ "$w" != "${1:-}" ] && finished "$w" && list+=("$OUT/$w")
     done
+    (IFS=,; echo "${list[*]}")
 }
 
 # merge NAME: joins OUT/1-of-N/NAME ... OUT/N-of-N/NAME into OUT/NAME.
@@ -115,62 +123,79 @@ tsptw() {
         --quiet --out "$dir"
 }
 
+# experiment NAME: runs one experiment into its folder (or goes on with it,
+# or scores a finished one again against REFERENCE).
+experiment() {
+    local view t
+    case "$1" in
+        tenure) run tenure --experiment tenure --solvers mip:time=10:max_n=15 \
+            --sizes "$(sizes 10,15,20,30,45,60,90,120)" --iterations "$ITERATIONS" ;;
+        dod) run dod --experiment dod --solvers tabu:iterations=1000 \
+            --sizes "$(sizes 15,30,60,120)" --iterations "$ITERATIONS" ;;
+        repair) run repair --experiment repair --solvers tabu:iterations=1000 \
+            --sizes "$(sizes 15,30,60,120)" --iterations "$ITERATIONS" ;;
+        colony) run colony --experiment colony --solvers tabu:iterations=1000 \
+            --sizes "$(sizes 10,20,30,60,120)" ;;
+        aco-grid) run aco-grid --experiment aco-grid --solvers tabu:iterations=1000 \
+            --sizes "$(sizes 10,30,60)" --iterations "$ITERATIONS" ;;
+        final) run final --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
+            --iterations "$ITERATIONS" ;;
+        final-*s)
+            for view in $WALL; do
+                t="${view%%:*}"
+                [ "$1" = "final-${t}s" ] || continue
+                VIEW_TRIPS="$( [ "$view" = "$t" ] || echo "${view#*:}")" \
+                    run "final-${t}s" --experiment final \
+                    --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" --time-limit "$t"
+            done
+            ;;
+    esac
+}
+
+# The folders an experiment name stands for (final: all views of Fig. 5).
+folders() {
+    if [ "$1" = final ]; then views; else echo "$1"; fi
+}
+
+# Each run's reference f(b), once the runs are done (this only scores
+# again): the best of every finished view of Fig. 5 (the same trips; the
+# longer runs count), proven where a MIP run proved it. The views are
+# scored against each other, the sweeps against the views.
+rescore() {
+    local name f ref
+    for name in $ONLY; do
+        [ "$name" = tsptw ] && continue
+        for f in $(folders "$name"); do
+            finished "$f" || continue
+            ref="$(reference "$f")"
+            [ -n "$ref" ] || continue
+            REFERENCE="$ref" "$@" "$f"
+        done
+    done
+}
+
 if [ -n "${MERGE:-}" ]; then
     for name in $ONLY; do
         if [ "$name" = tsptw ]; then
             tsptw
-        elif [ "$name" = final ]; then
-            merge final
-            for view in $WALL; do merge "final-${view%%:*}s"; done
-            # Then each view scored against the best of all (see below).
-            REFERENCE="$(others final)" merge final
-            for view in $WALL; do
-                REFERENCE="$(others "final-${view%%:*}s")" merge "final-${view%%:*}s"
-            done
         else
-            merge "$name"
+            for f in $(folders "$name"); do merge "$f"; done
         fi
+    done
+    rescore merge
+elif [ -n "${SHARD:-}" ]; then
+    for name in $ONLY; do
+        [ "$name" = tsptw ] || for f in $(folders "$name"); do experiment "$f"; done
     done
 else
     for name in $ONLY; do
-        case "$name" in
-            tenure) run tenure --experiment tenure --solvers mip:time=10:max_n=15 \
-                --sizes "$(sizes 10,15,20,30,45,60,90,120)" --iterations "$ITERATIONS" ;;
-            dod) run dod --experiment dod --solvers tabu:iterations=1000 \
-                --sizes "$(sizes 15,30,60,120)" --iterations "$ITERATIONS" ;;
-            repair) run repair --experiment repair --solvers tabu:iterations=1000 \
-                --sizes "$(sizes 15,30,60,120)" --iterations "$ITERATIONS" ;;
-            colony) run colony --experiment colony --solvers tabu:iterations=1000 \
-                --sizes "$(sizes 10,20,30,60,120)" ;;
-            aco-grid) run aco-grid --experiment aco-grid --solvers tabu:iterations=1000 \
-                --sizes "$(sizes 10,30,60)" --iterations "$ITERATIONS" ;;
-            tsptw) [ -n "${SHARD:-}" ] || tsptw ;;
-            final)
-                run final --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
-                    --iterations "$ITERATIONS"
-                for view in $WALL; do
-                    t="${view%%:*}"
-                    VIEW_TRIPS="$( [ "$view" = "$t" ] || echo "${view#*:}")" \
-                        run "final-${t}s" --experiment final \
-                        --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" --time-limit "$t"
-                done
-                # The reference f(b) of every view: the best of all views'
-                # runs of the trip (the longer ones too), proven where a MIP
-                # run proved it. The runs are done: this only scores again.
-                if [ -z "${SHARD:-}" ] && complete; then
-                    REFERENCE="$(others final)" run final --experiment final \
-                        --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" --iterations "$ITERATIONS"
-                    for view in $WALL; do
-                        t="${view%%:*}"
-                        VIEW_TRIPS="$( [ "$view" = "$t" ] || echo "${view#*:}")" \
-                            REFERENCE="$(others "final-${t}s")" run "final-${t}s" \
-                            --experiment final --sizes "$(sizes 5,10,15,20,30,45,60,90,120)" \
-                            --time-limit "$t"
-                    done
-                fi
-                ;;
-        esac
+        if [ "$name" = tsptw ]; then
+            tsptw
+        else
+            for f in $(folders "$name"); do experiment "$f"; done
+        fi
     done
+    rescore experiment
 fi
 
 if [ -n "$DOC" ] && [ -z "${SHARD:-}" ]; then

@@ -74,8 +74,14 @@ fn the_experiments_script_runs_every_experiment_fills_the_tables_and_resumes() {
         "{table}"
     );
     assert!(table.contains("| 6 | "), "{table}");
-    // Each view of Fig. 5 is scored against the others too.
-    for (view, other) in [("final", "final-0.2s"), ("final-0.2s", "final")] {
+    // Each view of Fig. 5 is scored against the others too, each sweep
+    // against the views.
+    for (view, other) in [
+        ("final", "final-0.2s"),
+        ("final-0.2s", "final"),
+        ("tenure", "final"),
+        ("aco-grid", "final-0.2s"),
+    ] {
         let meta = std::fs::read_to_string(out.join(view).join("meta.toml")).expect("meta");
         let reference = meta
             .lines()

@@ -189,7 +189,8 @@ fn a_write_error_mid_way_leaves_the_original_and_says_so() {
     );
     let told = stdout
         .lines()
-        .find_map(|l| l.strip_prefix("save failed: "))
+        // On one core libtest prints the child's line after "test … ... ".
+        .find_map(|l| l.split_once("save failed: ").map(|(_, told)| told))
         .unwrap_or_else(|| panic!("the child did not fail to save:\n{stdout}"));
     assert!(told.contains(&path.display().to_string()), "{told}");
     assert!(told.contains("write the temporary file"), "{told}");
