@@ -325,14 +325,7 @@ fn table(dir: &Path, m: &Marker) -> Result<String, TableError> {
     if let Some(from) = m.mean_from {
         let cells: Vec<String> = solvers
             .iter()
-            .map(|s| {
-                let v: Vec<f64> = sizes
-                    .iter()
-                    .filter(|&&n| n >= from)
-                    .filter_map(|&n| cell(n, s))
-                    .collect();
-                shown(&m.column, mean(&v))
-            })
+            .map(|s| shown(&m.column, mean_from(&sizes, from, s, &cell)))
             .collect();
         let _ = writeln!(out, "| mean N ≥ {from} | {} |", cells.join(" | "));
     }
@@ -347,6 +340,21 @@ fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
+/// The mean of a solver's cells over the sizes ≥ `from` (none of none).
+fn mean_from(
+    sizes: &[usize],
+    from: usize,
+    solver: &str,
+    cell: &impl Fn(usize, &str) -> Option<f64>,
+) -> Option<f64> {
+    let v: Vec<f64> = sizes
+        .iter()
+        .filter(|&&n| n >= from)
+        .filter_map(|&n| cell(n, solver))
+        .collect();
+    mean(&v)
+}
+
 /// The table turned round: one row per solver, a column per size and the mean.
 fn by_solver(
     m: &Marker,
@@ -357,14 +365,7 @@ fn by_solver(
     let from = m.mean_from.unwrap_or(0);
     let mut rows: Vec<(&str, Option<f64>)> = solvers
         .iter()
-        .map(|s| {
-            let v: Vec<f64> = sizes
-                .iter()
-                .filter(|&&n| n >= from)
-                .filter_map(|&n| cell(n, s))
-                .collect();
-            (s.as_str(), mean(&v))
-        })
+        .map(|s| (s.as_str(), mean_from(sizes, from, s, &cell)))
         .collect();
     if let Some(k) = m.best {
         // Highest mean first; a solver without one last.

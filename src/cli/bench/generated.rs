@@ -197,7 +197,10 @@ pub(super) fn merge(args: &BenchArgs) -> i32 {
 /// scored against `reference` too (recorded in meta.toml), and prints the
 /// summary table.
 fn finish(args: &BenchArgs, meta: &Meta, mut all: Outcome, reference: &TripBests) -> i32 {
-    runner::score_against(&mut all.runs, reference);
+    if !reference.is_empty() {
+        // Else every trip is scored already (`runner::order`).
+        runner::score_against(&mut all.runs, reference);
+    }
     if let Err(e) = record_reference(&args.out, &args.reference) {
         eprintln!("error: {e}");
         return EXIT_FAILED;
