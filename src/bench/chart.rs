@@ -239,7 +239,7 @@ pub fn series_of(stats: &[Stats], y: impl Fn(&Stats) -> Option<f64>) -> Vec<Seri
 }
 
 /// The charts of a run in `dir`: `quality.{png,svg}` (mean quality vs N),
-/// `quality_lb.{png,svg}` (the same with the lower-bound offsets kept, the
+/// `quality_lb.{png,svg}` (the same with the lower-bound offsets subtracted, the
 /// paper's quality) and, when timed, `runtime.{png,svg}` (mean wall seconds
 /// vs N, log scale).
 pub fn write_bench_charts(
@@ -260,7 +260,9 @@ pub fn write_bench_charts(
     files.extend(write_chart(
         &dir.join("quality_lb"),
         &ChartSpec {
-            title: format!("{title}: mean quality, lower-bound offsets kept (paper's f)"),
+            title: format!(
+                "{title}: mean quality, lower-bound offsets subtracted (q_lb, the paper's f)"
+            ),
             x_label: "events N".into(),
             y_label: "mean quality (f - offset)".into(),
             log_y: false,

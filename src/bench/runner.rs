@@ -127,7 +127,7 @@ pub struct RunRecord {
     pub quality: Option<f64>,
     /// The lower-bound offset of f: w_d·LB_D/N_D + w_t·LB_T/N_T (see [`offset`]).
     pub offset: f64,
-    /// The paper's quality, with the offsets kept: (f(best) − offset) / (f(plan) − offset).
+    /// The paper's quality, with the offsets subtracted: (f(best) − offset) / (f(plan) − offset).
     pub quality_lb: Option<f64>,
     /// What went wrong, for status `error`.
     pub error: Option<String>,

@@ -35,7 +35,7 @@ pub struct Stats {
     pub median_quality: f64,
     /// Lowest quality.
     pub min_quality: f64,
-    /// Mean of the paper's quality (offsets kept, see [`RunRecord::quality_lb`]).
+    /// Mean of the paper's quality (offsets subtracted, see [`RunRecord::quality_lb`]).
     pub mean_quality_lb: f64,
     /// Median of the paper's quality.
     pub median_quality_lb: f64,
