@@ -429,11 +429,14 @@ fn a_listing_within_part_of_the_gap_still_bounds_the_optimum() {
 /// branching (the default) and with the fixed order of candidates.
 #[test]
 fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
-    for strong in [CgOptions::default().strong, 0] {
+    // Strong branching or the fixed order; one node at a time, or two side
+    // by side (the root's segments priced two at a time too).
+    let strong = CgOptions::default().strong;
+    for (strong, threads) in [(strong, 1), (0, 1), (strong, 2)] {
         let (mut feasible, mut closed, mut branched, mut nodes) = (0, 0, 0, 0);
         for Tiny { seed, inst, f, .. } in feasible_tiny_trips() {
             feasible += 1;
-            let what = format!("tiny {seed} (strong {strong})");
+            let what = format!("tiny {seed} (strong {strong}, threads {threads})");
             let warm = bfd::bfd_route(&inst);
             let cost = evaluate(&inst, &warm);
             let upper = cost.feasible().then_some(cost.objective);
@@ -441,6 +444,7 @@ fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
                 enumerate: 0,
                 max_nodes: 500,
                 strong,
+                threads,
                 ..CgOptions::default()
             };
             let out = branch_and_price(&inst, &warm, upper, &opts, &AtomicBool::new(false));
@@ -467,7 +471,7 @@ fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
             }
         }
         eprintln!(
-            "strong {strong}: {feasible} feasible, {closed} proven by branch-and-price, \
+            "strong {strong}, threads {threads}: {feasible} feasible, {closed} proven by branch-and-price, \
              {branched} branched, {nodes} nodes"
         );
         assert!(feasible >= 20, "{feasible} feasible");

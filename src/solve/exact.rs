@@ -52,7 +52,8 @@ pub const ELEMENTARY_MAX_EVENTS: usize = 64;
 /// The exact solver: column generation at the root and in a tree, then the MIP.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Exact {
-    /// Limits of the column generation (its deadline is set per solve).
+    /// Limits of the column generation (its deadline is set per solve; its
+    /// `threads` 0: one per core).
     pub cg: CgOptions,
     /// Share of the time limit the root's column generation may use.
     pub cg_share: f64,
@@ -74,9 +75,12 @@ pub struct Exact {
 impl Default for Exact {
     fn default() -> Self {
         Exact {
-            cg: CgOptions::default(),
+            cg: CgOptions {
+                threads: 0,
+                ..CgOptions::default()
+            },
             cg_share: 0.6,
-            tree_share: 0.6,
+            tree_share: 0.95,
             tabu_share: 0.1,
             tabu_iterations: 200,
             elementary_max_events: ELEMENTARY_MAX_EVENTS,
@@ -127,6 +131,9 @@ impl Solver for Exact {
             name: "exact: column generation".into(),
         });
         let mut opts = self.cg;
+        if opts.threads == 0 {
+            opts.threads = std::thread::available_parallelism().map_or(1, usize::from);
+        }
         if inst.n() > self.elementary_max_events && opts.ng_fallback > 0 {
             opts.ng = opts.ng.min(opts.ng_fallback);
         }
@@ -222,6 +229,27 @@ impl Solver for Exact {
             stats,
         }
     }
+}
+
+/// `f` of each of `items`, side by side: one thread each (the first on
+/// this one), the results in the order of `items`. A panic in one is
+/// raised again here.
+pub(crate) fn side_by_side<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let Some((first, rest)) = items.split_first() else {
+        return Vec::new();
+    };
+    if rest.is_empty() {
+        return vec![f(first)];
+    }
+    std::thread::scope(|sc| {
+        let f = &f;
+        let others: Vec<_> = rest.iter().map(|x| sc.spawn(move || f(x))).collect();
+        let mut out = vec![f(first)];
+        for h in others {
+            out.push(h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
+        }
+        out
+    })
 }
 
 /// The restriction of the MIP: per segment, the flexible nodes allowed and

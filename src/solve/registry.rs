@@ -219,6 +219,16 @@ mod tests {
             build("tabu:tenure=n/3"),
             Err(ParamError::Bad { .. })
         ));
+        for spec in [
+            "exact:threads=2",
+            "exact:threads=0:hot=tree",
+            "exact:hot=all",
+        ] {
+            assert_eq!(build(spec).expect("builds").name(), "exact", "{spec}");
+        }
+        for spec in ["exact:threads=two", "exact:hot=yes"] {
+            assert!(matches!(build(spec), Err(ParamError::Bad { .. })), "{spec}");
+        }
     }
 
     #[test]

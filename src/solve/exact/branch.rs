@@ -86,8 +86,11 @@ pub fn solve(
     }
     let full = narrowed(segs, &root);
     // Below the root no listing (measured: it cost more nodes than it closed).
+    // Nodes are solved side by side, each pricing on one thread.
     let child = CgOptions {
         enumerate: 0,
+        threads: 1,
+        hot_lp: opts.hot_lp || opts.hot_tree,
         deadline: opts.tree_deadline.or(opts.deadline),
         ..*opts
     };
@@ -105,45 +108,51 @@ pub fn solve(
     let (mut solved, mut labels) = (0, 0);
     let out_of_time =
         || cancel.load(Ordering::Relaxed) || child.deadline.is_some_and(|d| Instant::now() >= d);
-    while let Some(open) = heap.pop() {
-        if done(open.bound, ub) {
-            continue;
+    let workers = opts.threads.max(1);
+    loop {
+        // The best open parts not closed by the best plan, one per worker.
+        let room = opts.max_nodes.saturating_sub(solved).min(workers);
+        let mut batch = Vec::new();
+        while batch.len() < room.max(1) {
+            match heap.pop() {
+                Some(open) if done(open.bound, ub) => {}
+                Some(open) => batch.push(open),
+                None => break,
+            }
         }
-        if solved >= opts.max_nodes || out_of_time() {
-            heap.push(open);
+        if batch.is_empty() {
             break;
         }
-        solved += 1;
-        let seed: Vec<Column> = pool
-            .iter()
-            .filter(|c| column::fits(&open.segs[c.seg], c))
-            .cloned()
-            .collect();
+        if room == 0 || out_of_time() {
+            heap.extend(batch);
+            break;
+        }
+        solved += batch.len();
         let route = warm_of(&best);
-        let mut out = cg::node(inst, &open.segs, seed, &route, Some(ub), &child, cancel);
-        labels += out.labels;
-        if let Some((r, c)) = out.plan.take() {
-            if c.feasible() && c.objective < ub {
-                ub = c.objective;
-                best = Some((r, c));
+        let outcomes = solve_parts(inst, &batch, &pool, &route, ub, &child, opts, cancel);
+        for (open, (mut out, children)) in batch.into_iter().zip(outcomes) {
+            labels += out.labels;
+            if let Some((r, c)) = out.plan.take() {
+                if c.feasible() && c.objective < ub {
+                    ub = c.objective;
+                    best = Some((r, c));
+                }
             }
-        }
-        let b = node_bound(&out).map_or(open.bound, |b| b.max(open.bound));
-        if out.proven || out.infeasible || done(b, ub) {
-            continue;
-        }
-        let narrow = narrowed(open.segs.clone(), &out);
-        let children = split(inst, &narrow, &out.pool, &out.x, out.lp, ub, opts);
-        for c in std::mem::take(&mut out.pool) {
-            if seen.insert(c.key()) {
-                pool.push(c);
+            let b = node_bound(&out).map_or(open.bound, |b| b.max(open.bound));
+            if out.proven || out.infeasible || done(b, ub) {
+                continue;
             }
-        }
-        match children {
-            // Stopped by the deadline before it converged: open as it is.
-            _ if !out.converged && out_of_time() => heap.push(Open { bound: b, ..open }),
-            Some(children) => push(&mut heap, &mut order, children, b),
-            None => stuck.push(b),
+            for c in std::mem::take(&mut out.pool) {
+                if seen.insert(c.key()) {
+                    pool.push(c);
+                }
+            }
+            match children {
+                // Stopped by the deadline before it converged: open as it is.
+                _ if !out.converged && out_of_time() => heap.push(Open { bound: b, ..open }),
+                Some(children) => push(&mut heap, &mut order, children, b),
+                None => stuck.push(b),
+            }
         }
     }
     let open: Vec<f64> = heap
@@ -166,6 +175,46 @@ pub fn solve(
     root.bound = Some(root.bound.map_or(lower, |r| r.max(lower)));
     root.proven = open.is_empty();
     root
+}
+
+/// Solves the parts `batch` side by side (one thread each), each from the
+/// columns of `pool` that fit it and the plan `route`, with the best plan's
+/// objective `ub`: each part's outcome and, unless it closed, its split
+/// (with `ub` or the part's own plan, whichever is better).
+#[allow(clippy::too_many_arguments)]
+fn solve_parts(
+    inst: &Instance,
+    batch: &[Open],
+    pool: &[Column],
+    route: &[Stop],
+    ub: f64,
+    child: &CgOptions,
+    opts: &CgOptions,
+    cancel: &AtomicBool,
+) -> Vec<(CgOutcome, Option<Vec<Vec<Segment>>>)> {
+    let one = |open: &Open| {
+        let seed: Vec<Column> = pool
+            .iter()
+            .filter(|c| column::fits(&open.segs[c.seg], c))
+            .cloned()
+            .collect();
+        let out = cg::node(inst, &open.segs, seed, route, Some(ub), child, cancel);
+        let ub = out
+            .plan
+            .as_ref()
+            .filter(|p| p.1.feasible())
+            .map_or(ub, |p| p.1.objective.min(ub));
+        let b = node_bound(&out).map_or(open.bound, |b| b.max(open.bound));
+        let closed = out.proven || out.infeasible || super::proves(ub, b);
+        let children = (!closed)
+            .then(|| {
+                let narrow = narrowed(open.segs.clone(), &out);
+                split(inst, &narrow, &out.pool, &out.x, out.lp, ub, opts)
+            })
+            .flatten();
+        (out, children)
+    };
+    super::side_by_side(batch, one)
 }
 
 /// Opens the parts `children` of a part whose bound is `bound`.
@@ -223,32 +272,42 @@ fn split(
     by_share.sort_by(|a, b| b.0.total_cmp(&a.0).then_with(|| a.1.cmp(&b.1)));
     let lay = Layout::new(inst, segs, opts.caps);
     let deadline = opts.tree_deadline.or(opts.deadline);
+    let left = || {
+        deadline.map_or(STRONG_LP_S, |d| {
+            d.saturating_duration_since(Instant::now()).as_secs_f64()
+        })
+    };
+    // The parts' LPs are the parent's with the routes that do not fit them
+    // at 0, each re-solved from the parent's basis.
+    let mut lp = master::Lp::default();
+    let parent_lp = lp.solve(inst, &lay, cols, STRONG_LP_S.min(left()));
     let mut best: Option<(f64, Vec<Vec<Segment>>)> = None;
     for &(_, (kind, (a, b, c))) in by_share.iter().take(opts.strong) {
-        let left = deadline.map_or(STRONG_LP_S, |d| {
-            d.saturating_duration_since(Instant::now()).as_secs_f64()
-        });
-        if left <= 0.0 && best.is_some() {
+        if left() <= 0.0 && best.is_some() {
             break;
         }
         let kids = children(segs, kind, a, b, c);
-        let rise = |part: &[Segment]| {
-            let fit: Vec<Column> = cols
-                .iter()
-                .filter(|c| column::fits(&part[c.seg], c))
-                .cloned()
+        let mut rise = |part: &[Segment]| {
+            let zero: Vec<usize> = (0..cols.len())
+                .filter(|&j| !column::fits(&part[cols[j].seg], &cols[j]))
                 .collect();
-            let v = master::solve(inst, &lay, &fit, false, STRONG_LP_S.min(left), &[])
-                .map_or(ub, |m| m.value.min(ub));
+            let v = parent_lp
+                .as_ref()
+                .and_then(|_| lp.value_without(inst, &zero, STRONG_LP_S.min(left())))
+                .map_or(ub, |v| v.min(ub));
             (v - parent).max(1e-9)
         };
         let score = rise(&kids[0]) * rise(&kids[1]);
-        if best.as_ref().is_none_or(|b| score > b.0) {
+        // Ties (within the LPs' round-off) go to the first candidate.
+        if best.as_ref().is_none_or(|b| score > b.0 * (1.0 + TIE)) {
             best = Some((score, kids));
         }
     }
     best.map(|b| b.1)
 }
+
+/// Relative difference below which two strong-branching scores tie.
+const TIE: f64 = 1e-6;
 
 /// Seconds one strong-branching LP may take at most.
 const STRONG_LP_S: f64 = 1.0;

@@ -131,12 +131,17 @@ pub(crate) fn node(
     let mut theta: Vec<Option<u128>> = vec![None; segs.len()];
     // Per segment, the labels of its last exact pricing call.
     let mut effort = vec![0usize; segs.len()];
+    let mut master_lp = master::Lp::default();
     for _ in 0..opts.max_rounds {
         if cancel.load(Ordering::Relaxed) || left(opts) <= 0.0 {
             break;
         }
         let t = Instant::now();
-        let lp = master::solve(inst, &lay, &cols, false, left(opts), &[]);
+        let lp = if opts.hot_lp {
+            master_lp.solve(inst, &lay, &cols, left(opts))
+        } else {
+            master::solve(inst, &lay, &cols, false, left(opts), &[])
+        };
         out.secs[0] += t.elapsed().as_secs_f64();
         let Some(lp) = lp else {
             out.note = Some("the master LP did not solve".into());
@@ -161,9 +166,9 @@ pub(crate) fn node(
         if !heuristic {
             order.sort_by_key(|&s| effort[s]);
         }
-        for s in order {
-            let heuristic = heuristic || added > 0 && effort[s] > DEFER_LABELS;
-            deferred |= heuristic;
+        // Segments are priced side by side, `opts.threads` at a time; each
+        // group decides heuristic or exact from the columns found before it.
+        let prices_of = |s: usize, heuristic: bool, mut theta: Option<u128>| {
             let p = lay.prices(inst, segs, s, &lp.duals);
             let labels = if heuristic {
                 opts.heuristic_labels
@@ -193,32 +198,35 @@ pub(crate) fn node(
                     prune,
                 )
             };
+            // Labels of calls whose routes were kept but whose count is not
+            // in the last call's.
+            let mut spent = 0;
             // Elementary routes with the whole memory, within a tenth of
             // the labels; where that stops, from then on by decremental
             // state-space relaxation (the memory holds only the events found
             // repeated so far: fewer labels on long segments, more on short).
             let elementary = !heuristic && opts.dssr && opts.ng >= 128;
-            let (mut priced, relaxed) = if elementary && theta[s].is_none() && opts.full_first {
+            let (mut priced, relaxed) = if elementary && theta.is_none() && opts.full_first {
                 let first = run(&ng, labels / FULL_MEMORY_SHARE);
                 if first.exact {
                     (first, None)
                 } else {
-                    out.labels += first.labels;
-                    theta[s] = Some(0);
+                    spent += first.labels;
+                    theta = Some(0);
                     let (mut priced, relaxed) =
-                        dssr(&run, &mut theta[s], inst.n(), lp.duals[s], labels);
+                        dssr(&run, &mut theta, inst.n(), lp.duals[s], labels);
                     priced.routes.extend(first.routes);
                     (priced, relaxed)
                 }
             } else if elementary {
-                dssr(&run, &mut theta[s], inst.n(), lp.duals[s], labels)
+                dssr(&run, &mut theta, inst.n(), lp.duals[s], labels)
             } else {
                 (run(&ng, labels), None)
             };
             // Elementary pricing stopped: the ng-route relaxation, weaker
             // but often within the limit, still gives this segment's bound.
             if let (false, false, Some(small)) = (heuristic, priced.exact, &ng_small) {
-                out.labels += priced.labels;
+                spent += priced.labels;
                 let first = std::mem::take(&mut priced.routes);
                 priced = run(small, labels);
                 priced.routes.extend(first);
@@ -227,25 +235,56 @@ pub(crate) fn node(
                     priced.min = priced.min.max(m);
                 }
             }
-            if !priced.exact {
-                floor[s] = relaxed;
+            Round {
+                priced,
+                relaxed,
+                comp,
+                spent,
+                theta,
             }
-            out.labels += priced.labels;
-            if !heuristic {
-                effort[s] = priced.labels;
-            }
-            exact &= priced.exact;
-            if !priced.exact {
-                inexact.push(s);
-            }
-            mins[s] = priced.min;
-            comps[s] = comp;
-            for (rc, entry, flex, close) in priced.routes {
-                if rc - lp.duals[s] >= -1e-9 {
-                    continue;
+        };
+        for group in order.chunks(opts.threads.max(1)) {
+            let flags: Vec<bool> = group
+                .iter()
+                .map(|&s| heuristic || added > 0 && effort[s] > DEFER_LABELS)
+                .collect();
+            let jobs: Vec<(usize, bool, Option<u128>)> = group
+                .iter()
+                .zip(&flags)
+                .map(|(&s, &h)| (s, h, theta[s]))
+                .collect();
+            let results = super::side_by_side(&jobs, |&(s, h, th)| prices_of(s, h, th));
+            for ((&s, &heuristic), r) in group.iter().zip(&flags).zip(results) {
+                let Round {
+                    priced,
+                    relaxed,
+                    comp,
+                    spent,
+                    theta: th,
+                } = r;
+                deferred |= heuristic;
+                theta[s] = th;
+                out.labels += spent;
+                if !priced.exact {
+                    floor[s] = relaxed;
                 }
-                if let Some(c) = column::build(inst, segs, s, entry, &flex, close) {
-                    added += usize::from(push(&mut cols, c));
+                out.labels += priced.labels;
+                if !heuristic {
+                    effort[s] = priced.labels;
+                }
+                exact &= priced.exact;
+                if !priced.exact {
+                    inexact.push(s);
+                }
+                mins[s] = priced.min;
+                comps[s] = comp;
+                for (rc, entry, flex, close) in priced.routes {
+                    if rc - lp.duals[s] >= -1e-9 {
+                        continue;
+                    }
+                    if let Some(c) = column::build(inst, segs, s, entry, &flex, close) {
+                        added += usize::from(push(&mut cols, c));
+                    }
                 }
             }
         }
@@ -474,6 +513,18 @@ pub(crate) fn node(
     }
     out.plan = found;
     out
+}
+
+/// One segment's pricing in a round: the last call's outcome, the minimum
+/// of an exact relaxation it had when that call stopped, the completion
+/// bound it pruned with, the labels of its earlier calls, and its
+/// decremental memory after it.
+struct Round {
+    priced: pricing::Priced,
+    relaxed: Option<f64>,
+    comp: Option<enumerate::Completion>,
+    spent: usize,
+    theta: Option<u128>,
 }
 
 /// Elementary pricing by decremental state-space relaxation (Righini and

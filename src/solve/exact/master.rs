@@ -20,7 +20,7 @@
 //! gain is at least the true gain), so its LP — and the Lagrangian bound
 //! computed from any duals of the right sign — is a lower bound on f.
 
-use highs::{ColProblem, HighsModelStatus, Row, Sense};
+use highs::{Col, ColProblem, HighsModelStatus, Row, Sense};
 
 use super::column::Column;
 use super::pricing::Prices;
@@ -266,6 +266,52 @@ pub(crate) fn solve(
     time_limit: f64,
     nogoods: &[Vec<usize>],
 ) -> Option<Solved> {
+    let (pb, _) = problem(inst, lay, cols, integer, nogoods);
+    let first_art = cols.len() + lay.segs;
+    let mut m = pb.try_optimise(Sense::Minimise).ok()?;
+    m.make_quiet();
+    m.set_option("threads", 1);
+    m.set_option("time_limit", time_limit.max(1e-3));
+    if integer {
+        m.set_option("mip_rel_gap", 1e-9);
+    }
+    let solved = m.try_solve().ok()?;
+    if solved.status() != HighsModelStatus::Optimal {
+        return None;
+    }
+    let sol = solved.get_solution();
+    let all = sol.columns();
+    let artificial = all[first_art..].iter().any(|&v| v > 1e-7);
+    let value = if integer {
+        solved
+            .double_info_value(c"mip_dual_bound")
+            .unwrap_or(f64::NEG_INFINITY)
+            .min(solved.objective_value())
+    } else {
+        solved.objective_value()
+    };
+    Some(Solved {
+        value: value + Layout::offset(inst),
+        duals: if integer {
+            Vec::new()
+        } else {
+            lay.clamp(sol.dual_rows())
+        },
+        x: all[..cols.len()].to_vec(),
+        artificial,
+    })
+}
+
+/// The master's problem over `cols` (integer routes: with the no-good rows
+/// `nogoods`): the route columns, then the range columns, then the
+/// artificial ones; and its rows.
+fn problem(
+    inst: &Instance,
+    lay: &Layout,
+    cols: &[Column],
+    integer: bool,
+    nogoods: &[Vec<usize>],
+) -> (ColProblem, Vec<Row>) {
     let mut pb = ColProblem::default();
     let rows: Vec<Row> = lay
         .sense
@@ -301,7 +347,6 @@ pub(crate) fn solve(
         let co: Vec<(Row, f64)> = co.into_iter().map(|(r, a)| (rows[r], a)).collect();
         pb.add_column(cost, inst.kmin..=inst.kmax, co);
     }
-    let first_art = cols.len() + lay.segs;
     for (r, &(s, _)) in lay.sense.iter().enumerate() {
         let signs: &[f64] = match s {
             -1 => &[-1.0],
@@ -313,36 +358,153 @@ pub(crate) fn solve(
             pb.add_column(BIG, 0.0.., [(rows[r], a)]);
         }
     }
-    let mut m = pb.try_optimise(Sense::Minimise).ok()?;
-    m.make_quiet();
-    m.set_option("threads", 1);
-    m.set_option("time_limit", time_limit.max(1e-3));
-    if integer {
-        m.set_option("mip_rel_gap", 1e-9);
+    (pb, rows)
+}
+
+/// The restricted master's LP kept between solves: routes added since the
+/// last solve are appended to it, and each solve starts from the last basis
+/// (HiGHS's hot start), which makes the many small re-solves of column
+/// generation and strong branching cheap. The values are those of
+/// [`solve`] over the same columns (the same LP; another optimal basis
+/// may give other duals).
+#[derive(Default)]
+pub(crate) struct Lp {
+    /// The model, its rows, the count of rows of the layout it was built
+    /// for, and the route columns in it, in order.
+    model: Option<(highs::Model, Vec<Row>, usize, Vec<Col>)>,
+}
+
+impl Lp {
+    /// Solves the LP over `cols`, whose first columns must be those of the
+    /// earlier solves (the model is built afresh when the layout has rows it
+    /// lacks, or after a failed solve).
+    pub fn solve(
+        &mut self,
+        inst: &Instance,
+        lay: &Layout,
+        cols: &[Column],
+        time_limit: f64,
+    ) -> Option<Solved> {
+        let rows_now = lay.sense.len();
+        let (mut m, rows, _, mut routes) = match self.model.take() {
+            Some(built) if built.2 == rows_now && built.3.len() <= cols.len() => built,
+            _ => {
+                let (pb, rows) = problem(inst, lay, &[], false, &[]);
+                let mut m = pb.try_optimise(Sense::Minimise).ok()?;
+                m.make_quiet();
+                m.set_option("threads", 1);
+                (m, rows, rows_now, Vec::new())
+            }
+        };
+        for c in &cols[routes.len()..] {
+            let co = lay
+                .coefficients(inst, c)
+                .into_iter()
+                .map(|(r, a)| (rows[r], a));
+            routes.push(m.try_add_column(c.cost, 0.0.., co).ok()?);
+        }
+        m.set_option("time_limit", time_limit.max(1e-3));
+        let solved = m.try_solve().ok()?;
+        let out = (solved.status() == HighsModelStatus::Optimal).then(|| {
+            let sol = solved.get_solution();
+            let all = sol.columns();
+            let art = lay.segs..all.len() - routes.len();
+            Solved {
+                value: solved.objective_value() + Layout::offset(inst),
+                duals: lay.clamp(sol.dual_rows()),
+                x: all[all.len() - routes.len()..].to_vec(),
+                artificial: all[art].iter().any(|&v| v > 1e-7),
+            }
+        });
+        self.model = Some((solved.into(), rows, rows_now, routes));
+        out
     }
-    let solved = m.try_solve().ok()?;
-    if solved.status() != HighsModelStatus::Optimal {
-        return None;
+
+    /// The LP's value with the route columns `zero` (indices into the
+    /// columns solved over) fixed at 0, from the last solve's basis; the LP
+    /// is as before afterwards. `None` before a solve or when HiGHS stops.
+    pub fn value_without(
+        &mut self,
+        inst: &Instance,
+        zero: &[usize],
+        time_limit: f64,
+    ) -> Option<f64> {
+        let (mut m, rows, n, routes) = self.model.take()?;
+        for &j in zero {
+            m.change_column_bounds(routes[j], 0.0..=0.0);
+        }
+        m.set_option("time_limit", time_limit.max(1e-3));
+        let solved = m.try_solve().ok()?;
+        let value = (solved.status() == HighsModelStatus::Optimal)
+            .then(|| solved.objective_value() + Layout::offset(inst));
+        let mut m: highs::Model = solved.into();
+        for &j in zero {
+            m.change_column_bounds(routes[j], 0.0..);
+        }
+        self.model = Some((m, rows, n, routes));
+        value
     }
-    let sol = solved.get_solution();
-    let all = sol.columns();
-    let artificial = all[first_art..].iter().any(|&v| v > 1e-7);
-    let value = if integer {
-        solved
-            .double_info_value(c"mip_dual_bound")
-            .unwrap_or(f64::NEG_INFINITY)
-            .min(solved.objective_value())
-    } else {
-        solved.objective_value()
-    };
-    Some(Solved {
-        value: value + Layout::offset(inst),
-        duals: if integer {
-            Vec::new()
-        } else {
-            lay.clamp(sol.dual_rows())
-        },
-        x: all[..cols.len()].to_vec(),
-        artificial,
-    })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::AtomicBool;
+
+    use super::*;
+    use crate::bench::generate::{GenParams, generate};
+    use crate::solve::{bfd, exact::cg, exact::segments, prepare};
+
+    /// The hot-started LP with routes at 0 has the value of the LP built
+    /// afresh without them, and is the same LP again afterwards.
+    #[test]
+    fn the_hot_started_lp_without_some_routes_is_the_lp_without_them() {
+        let mut compared = 0;
+        for seed in 0..4u64 {
+            let inst = prepare(&generate(&GenParams::new(14, 0, 800 + seed))).expect("compiles");
+            let segs = segments::segments(&inst);
+            let opts = cg::CgOptions {
+                enumerate: 0,
+                ..cg::CgOptions::default()
+            };
+            let out = cg::root(
+                &inst,
+                &bfd::bfd_route(&inst),
+                None,
+                &opts,
+                &AtomicBool::new(false),
+            );
+            let cols = out.pool;
+            let lay = Layout::new(&inst, &segs, true);
+            let mut lp = Lp::default();
+            let all = lp.solve(&inst, &lay, &cols, 10.0).expect("the LP solves");
+            let cold = solve(&inst, &lay, &cols, false, 10.0, &[]).expect("the LP solves");
+            assert!((all.value - cold.value).abs() <= 1e-7, "seed {seed}");
+            // Every third route, every second one, the routes of one segment.
+            let sets: Vec<Vec<usize>> = vec![
+                (0..cols.len()).step_by(3).collect(),
+                (1..cols.len()).step_by(2).collect(),
+                (0..cols.len()).filter(|&j| cols[j].seg == 0).collect(),
+            ];
+            for zero in sets {
+                let hot = lp.value_without(&inst, &zero, 10.0).expect("re-solves");
+                let kept: Vec<Column> = (0..cols.len())
+                    .filter(|j| !zero.contains(j))
+                    .map(|j| cols[j].clone())
+                    .collect();
+                let cold = solve(&inst, &lay, &kept, false, 10.0, &[]).expect("solves");
+                assert!(
+                    (hot - cold.value).abs() <= 1e-7 * cold.value.abs().max(1.0),
+                    "seed {seed}: hot {hot} cold {}",
+                    cold.value
+                );
+                compared += 1;
+            }
+            let again = lp.value_without(&inst, &[], 10.0).expect("re-solves");
+            assert!(
+                (again - all.value).abs() <= 1e-7,
+                "seed {seed}: not restored"
+            );
+        }
+        assert_eq!(compared, 12);
+    }
 }

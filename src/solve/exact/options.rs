@@ -45,6 +45,13 @@ pub struct CgOptions {
     pub strong: usize,
     /// The tree stops here (`None`: at `deadline`); the root keeps `deadline`.
     pub tree_deadline: Option<Instant>,
+    /// Tree nodes solved side by side, one thread each (1: one at a time).
+    pub threads: usize,
+    /// The master LP of each round is re-solved from the last round's basis
+    /// (off: built afresh every round; docs/benchmarks.md, "Both cores").
+    pub hot_lp: bool,
+    /// `hot_lp` below the root only.
+    pub hot_tree: bool,
 }
 
 impl Default for CgOptions {
@@ -66,6 +73,9 @@ impl Default for CgOptions {
             max_nodes: 100_000,
             strong: 16,
             tree_deadline: None,
+            threads: 1,
+            hot_lp: false,
+            hot_tree: true,
         }
     }
 }

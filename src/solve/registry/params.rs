@@ -45,18 +45,24 @@ pub(super) const EXACT_KEYS: &[&str] = &[
     "dssr",
     "strong",
     "root",
+    "threads",
+    "hot",
 ];
 
-/// The exact solver: `share` of the time for the route master (root and
+/// The exact solver: `share` of the time for the route master (0.95; root and
 /// branch-and-price tree; the root alone has at most 0.6) before the MIP;
 /// `nodes`, the tree's node limit (0: the root only); `labels`, the labels
 /// of one exact pricing call at most; `heuristic_labels`, of a heuristic
 /// one; `elementary`, the most events priced with elementary routes;
 /// `dssr`: elementary pricing with the whole memory and by decremental
 /// state-space relaxation where that takes too many labels (`on`, the
-/// default), always decrementally (`always`) or with the whole memory (`off`); `strong`, the
+/// default), always decrementally (`always`) or with the whole memory (`off`);
+/// `strong`, the
 /// candidates strong branching tries (0: none); `root`, the share of the
-/// time the root alone may use (its listing and integer master included).
+/// time the root alone may use (its listing and integer master included);
+/// `threads`, the tree nodes solved side by side (0, the default: one per core);
+/// `hot`, the column generation's master LPs re-solved from the last
+/// basis: `off`, in the tree only (`tree`, the default) or everywhere (`all`).
 pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError> {
     let mut e = crate::solve::exact::Exact::default();
     for (key, value) in own {
@@ -82,6 +88,15 @@ pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError>
                 }
             }
             "strong" => e.cg.strong = number(key, value, "a whole number of candidates")?,
+            "threads" => e.cg.threads = number(key, value, "a whole number of threads")?,
+            "hot" => {
+                (e.cg.hot_lp, e.cg.hot_tree) = match value.to_ascii_lowercase().as_str() {
+                    "off" => (false, false),
+                    "tree" => (false, true),
+                    "all" => (true, true),
+                    _ => return Err(bad(key, value, "off, tree or all")),
+                }
+            }
             "dssr" => {
                 (e.cg.dssr, e.cg.full_first) = match value.to_ascii_lowercase().as_str() {
                     "on" => (true, true),
