@@ -26,7 +26,7 @@ use std::collections::HashSet;
 use std::time::Instant;
 
 pub use branch::solve as branch_and_price;
-pub use cg::{CgOptions, CgOutcome, root};
+pub use cg::{CgOptions, CgOutcome, Hot, root};
 
 use super::mip::{Drive, MipOptions, MipStatus, solve_exact, solve_exact_within};
 use super::tabu::Tabu;

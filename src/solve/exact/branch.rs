@@ -11,7 +11,7 @@ use std::collections::{BTreeMap, BinaryHeap, HashSet};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use super::cg::{self, CgOptions, CgOutcome};
+use super::cg::{self, CgOptions, CgOutcome, Hot};
 use super::column::{self, Column, Key};
 use super::master::{self, Layout};
 use super::segments::{self, Segment};
@@ -90,7 +90,12 @@ pub fn solve(
     let child = CgOptions {
         enumerate: 0,
         threads: 1,
-        hot_lp: opts.hot_lp || opts.hot_tree,
+        // The tree's LPs are hot unless they are hot nowhere.
+        hot: if opts.hot == Hot::Off {
+            Hot::Off
+        } else {
+            Hot::All
+        },
         deadline: opts.tree_deadline.or(opts.deadline),
         ..*opts
     };
@@ -280,7 +285,9 @@ fn split(
     // The parts' LPs are the parent's with the routes that do not fit them
     // at 0, each re-solved from the parent's basis.
     let mut lp = master::Lp::default();
-    let parent_lp = lp.solve(inst, &lay, cols, STRONG_LP_S.min(left()));
+    let solved = lp
+        .solve(inst, &lay, cols, STRONG_LP_S.min(left()))
+        .is_some();
     let mut best: Option<(f64, Vec<Vec<Segment>>)> = None;
     for &(_, (kind, (a, b, c))) in by_share.iter().take(opts.strong) {
         if left() <= 0.0 && best.is_some() {
@@ -291,9 +298,9 @@ fn split(
             let zero: Vec<usize> = (0..cols.len())
                 .filter(|&j| !column::fits(&part[cols[j].seg], &cols[j]))
                 .collect();
-            let v = parent_lp
-                .as_ref()
-                .and_then(|_| lp.value_without(inst, &zero, STRONG_LP_S.min(left())))
+            let v = solved
+                .then(|| lp.value_without(inst, &zero, STRONG_LP_S.min(left())))
+                .flatten()
                 .map_or(ub, |v| v.min(ub));
             (v - parent).max(1e-9)
         };

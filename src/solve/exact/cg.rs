@@ -10,7 +10,7 @@ use super::column::{self, Column};
 use super::cuts;
 use super::enumerate;
 use super::master::{self, Layout};
-pub use super::options::{CgOptions, CgOutcome};
+pub use super::options::{CgOptions, CgOutcome, Hot};
 use super::pricing::{self, neighbourhoods};
 use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop, evaluate};
@@ -137,7 +137,7 @@ pub(crate) fn node(
             break;
         }
         let t = Instant::now();
-        let lp = if opts.hot_lp {
+        let lp = if opts.hot == Hot::All {
             master_lp.solve(inst, &lay, &cols, left(opts))
         } else {
             master::solve(inst, &lay, &cols, false, left(opts), &[])
@@ -244,17 +244,15 @@ pub(crate) fn node(
             }
         };
         for group in order.chunks(opts.threads.max(1)) {
-            let flags: Vec<bool> = group
-                .iter()
-                .map(|&s| heuristic || added > 0 && effort[s] > DEFER_LABELS)
-                .collect();
             let jobs: Vec<(usize, bool, Option<u128>)> = group
                 .iter()
-                .zip(&flags)
-                .map(|(&s, &h)| (s, h, theta[s]))
+                .map(|&s| {
+                    let h = heuristic || added > 0 && effort[s] > DEFER_LABELS;
+                    (s, h, theta[s])
+                })
                 .collect();
             let results = super::side_by_side(&jobs, |&(s, h, th)| prices_of(s, h, th));
-            for ((&s, &heuristic), r) in group.iter().zip(&flags).zip(results) {
+            for (&(s, heuristic, _), r) in jobs.iter().zip(results) {
                 let Round {
                     priced,
                     relaxed,

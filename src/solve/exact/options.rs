@@ -47,11 +47,20 @@ pub struct CgOptions {
     pub tree_deadline: Option<Instant>,
     /// Tree nodes solved side by side, one thread each (1: one at a time).
     pub threads: usize,
-    /// The master LP of each round is re-solved from the last round's basis
-    /// (off: built afresh every round; docs/benchmarks.md, "Both cores").
-    pub hot_lp: bool,
-    /// `hot_lp` below the root only.
-    pub hot_tree: bool,
+    /// Where the master LP of each round is re-solved from the last round's
+    /// basis instead of built afresh (docs/benchmarks.md, "Both cores").
+    pub hot: Hot,
+}
+
+/// Where column generation re-solves its master LP from the last basis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hot {
+    /// Nowhere: a fresh model every round.
+    Off,
+    /// Below the root only.
+    Tree,
+    /// At the root and below.
+    All,
 }
 
 impl Default for CgOptions {
@@ -74,8 +83,7 @@ impl Default for CgOptions {
             strong: 16,
             tree_deadline: None,
             threads: 1,
-            hot_lp: false,
-            hot_tree: true,
+            hot: Hot::Tree,
         }
     }
 }

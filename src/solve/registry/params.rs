@@ -4,6 +4,7 @@
 use std::str::FromStr;
 
 use super::{Built, ParamError};
+use crate::solve::exact::Hot;
 
 /// A parameter value parsed as `T`.
 fn number<T: FromStr>(key: &str, value: &str, what: &str) -> Result<T, ParamError> {
@@ -90,10 +91,10 @@ pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError>
             "strong" => e.cg.strong = number(key, value, "a whole number of candidates")?,
             "threads" => e.cg.threads = number(key, value, "a whole number of threads")?,
             "hot" => {
-                (e.cg.hot_lp, e.cg.hot_tree) = match value.to_ascii_lowercase().as_str() {
-                    "off" => (false, false),
-                    "tree" => (false, true),
-                    "all" => (true, true),
+                e.cg.hot = match value.to_ascii_lowercase().as_str() {
+                    "off" => Hot::Off,
+                    "tree" => Hot::Tree,
+                    "all" => Hot::All,
                     _ => return Err(bad(key, value, "off, tree or all")),
                 }
             }
