@@ -118,6 +118,91 @@ struct Label {
 
 const ROOT: u32 = u32::MAX;
 
+/// The labels alive at one node, field by field and by cost (the
+/// dominance scans read only the cheaper or the dearer ones, in sequence),
+/// each with its index in the arena.
+#[derive(Default, Clone)]
+struct Bucket {
+    cost: Vec<f64>,
+    t: Vec<Secs>,
+    cap: Vec<f64>,
+    mem: Vec<u128>,
+    odd: Vec<u128>,
+    idx: Vec<u32>,
+}
+
+impl Bucket {
+    /// Files label `l` (arena index `idx`) after those costing no more.
+    fn insert(&mut self, l: &Label, idx: u32) {
+        let k = self.cost.partition_point(|&c| c <= l.cost);
+        self.cost.insert(k, l.cost);
+        self.t.insert(k, l.t);
+        self.cap.insert(k, l.cap);
+        self.mem.insert(k, l.mem);
+        self.odd.insert(k, l.odd);
+        self.idx.insert(k, idx);
+    }
+
+    /// Whether some label costing at most `lim` leaves no later than `g`
+    /// and passes `full` on its index. The time test runs over blocks of
+    /// labels without branching, which the compiler vectorises.
+    #[inline]
+    fn any_cheaper(&self, lim: f64, g: Secs, full: impl Fn(usize) -> bool) -> bool {
+        const BLOCK: usize = 16;
+        let n = self.cost.partition_point(|&c| c <= lim);
+        let mut base = 0;
+        for ts in self.t[..n].chunks(BLOCK) {
+            let hit = ts.iter().fold(false, |acc, &t| acc | (t <= g));
+            if hit && (0..ts.len()).any(|i| ts[i] <= g && full(base + i)) {
+                return true;
+            }
+            base += ts.len();
+        }
+        false
+    }
+
+    /// Drops the labels costing at least `lim` that leave no earlier than
+    /// `g` and pass `kill` (on cost, cap, memory, odd cuts and arena
+    /// index), keeping the others in order.
+    fn drop_dearer(
+        &mut self,
+        lim: f64,
+        g: Secs,
+        mut kill: impl FnMut(f64, f64, u128, u128, u32) -> bool,
+    ) {
+        let from = self.cost.partition_point(|&c| c < lim);
+        let mut w = from;
+        for k in from..self.cost.len() {
+            if self.t[k] >= g
+                && kill(
+                    self.cost[k],
+                    self.cap[k],
+                    self.mem[k],
+                    self.odd[k],
+                    self.idx[k],
+                )
+            {
+                continue;
+            }
+            if w != k {
+                self.cost[w] = self.cost[k];
+                self.t[w] = self.t[k];
+                self.cap[w] = self.cap[k];
+                self.mem[w] = self.mem[k];
+                self.odd[w] = self.odd[k];
+                self.idx[w] = self.idx[k];
+            }
+            w += 1;
+        }
+        self.cost.truncate(w);
+        self.t.truncate(w);
+        self.cap.truncate(w);
+        self.mem.truncate(w);
+        self.odd.truncate(w);
+        self.idx.truncate(w);
+    }
+}
+
 /// Labels that can at best tie with the pruning threshold are dropped too
 /// (a tie prices nothing out); the minimum reported is then at most the
 /// threshold less this.
@@ -178,7 +263,7 @@ pub(crate) fn price(
             .fold(0u128, |m, &(_, e)| m | 1u128 << e)
     };
     let mut arena: Vec<Label> = Vec::new();
-    let mut at: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
+    let mut at: Vec<Bucket> = vec![Bucket::default(); nodes.len()];
     let mut heap: BinaryHeap<Reverse<(Secs, u32)>> = BinaryHeap::new();
     let mut min = f64::INFINITY;
     let mut routes: Vec<(f64, usize, Vec<Stop>, Option<Stop>)> = Vec::new();
@@ -269,7 +354,7 @@ pub(crate) fn price(
         };
     // Extends from (loc, t, cost, mem) to every node; `parent` is the label index.
     let extend = |arena: &mut Vec<Label>,
-                  at: &mut Vec<Vec<u32>>,
+                  at: &mut Vec<Bucket>,
                   heap: &mut BinaryHeap<Reverse<(Secs, u32)>>,
                   from: (usize, Secs, f64, f64, (u128, u128), u32, u16)|
      -> bool {
@@ -299,26 +384,23 @@ pub(crate) fn price(
                 if prune.is_some_and(|(comp, t)| c + comp.after(j, g) >= t - TIE) {
                     continue;
                 }
-                if at[j].iter().any(|&o| {
-                    let o = &arena[o as usize];
-                    o.alive
-                        && o.t <= g
-                        && o.cost + slack(b, o.cap) + owed(o.odd & !odd) <= c + 1e-12
-                        && (heuristic || o.mem & !m == 0)
+                let bk = &mut at[j];
+                // A label that dominates costs no more, one dominated no less.
+                let lim = c + 1e-12;
+                if bk.any_cheaper(lim, g, |k| {
+                    bk.cost[k] + slack(b, bk.cap[k]) + owed(bk.odd[k] & !odd) <= lim
+                        && (heuristic || bk.mem[k] & !m == 0)
                 }) {
                     continue;
                 }
-                for &o in &at[j] {
-                    let o = &mut arena[o as usize];
-                    if o.alive
-                        && g <= o.t
-                        && c + slack(o.cap, b) + owed(odd & !o.odd) <= o.cost
-                        && (heuristic || m & !o.mem == 0)
-                    {
-                        o.alive = false;
+                bk.drop_dearer(c, g, |cost, cap, mem, ods, idx| {
+                    let gone = c + slack(cap, b) + owed(odd & !ods) <= cost
+                        && (heuristic || m & !mem == 0);
+                    if gone {
+                        arena[idx as usize].alive = false;
                     }
-                }
-                at[j].retain(|&o| arena[o as usize].alive);
+                    gone
+                });
                 if arena.len() >= max_labels
                     || (arena.len().is_multiple_of(4096)
                         && deadline.is_some_and(|d| Instant::now() >= d))
@@ -326,7 +408,7 @@ pub(crate) fn price(
                     return false;
                 }
                 let idx = arena.len() as u32;
-                arena.push(Label {
+                let label = Label {
                     node: j as u32,
                     t: g,
                     cost: c,
@@ -337,8 +419,9 @@ pub(crate) fn price(
                     charge,
                     entry,
                     alive: true,
-                });
-                at[j].push(idx);
+                };
+                at[j].insert(&label, idx);
+                arena.push(label);
                 heap.push(Reverse((g, idx)));
             }
         }
