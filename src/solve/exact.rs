@@ -31,7 +31,7 @@ pub use cg::{CgOptions, CgOutcome, Hot, root};
 use super::mip::{Drive, MipOptions, MipStatus, solve_exact, solve_exact_within};
 use super::tabu::Tabu;
 use super::{Context, ProgressEvent, Solution, Solver, StopRule, bfd};
-use crate::eval::{Stop, evaluate};
+use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::Instance;
 
 /// Relative gap at which a plan counts as proven (the MIP's).
@@ -40,6 +40,14 @@ const PROVEN_GAP: f64 = 1e-6;
 /// Seconds left below which the MIP is not started (its preprocessing and
 /// root cuts would overrun the limit).
 const MIN_MIP_S: f64 = 0.5;
+
+/// Whether a plan costing `cand` replaces the best one (`best`): only a
+/// feasible plan does (an integer master over too few routes may score a
+/// plan that leaves events out below every true one), when the best is
+/// infeasible or dearer.
+pub(crate) fn replaces(cand: &Cost, best: &Cost) -> bool {
+    cand.feasible() && (!best.feasible() || cand.objective < best.objective)
+}
 
 /// True when `bound` proves `objective` optimal.
 pub fn proves(objective: f64, bound: f64) -> bool {
@@ -146,7 +154,7 @@ impl Solver for Exact {
         let upper = best.1.feasible().then_some(best.1.objective);
         let cg = branch::solve(inst, &warm, upper, &opts, &ctx.cancel);
         if let Some((route, cost)) = &cg.plan {
-            if !best.1.feasible() || cost.objective < best.1.objective {
+            if replaces(cost, &best.1) {
                 best = (route.clone(), *cost);
                 new_best(ctx, route, cost.objective);
             }
@@ -181,7 +189,7 @@ impl Solver for Exact {
                 None => solve_exact(inst, Some(&best.0), &mopts, ctx),
             };
             if let (Some(r), Some(c)) = (&out.route, out.cost) {
-                if c.feasible() && (!best.1.feasible() || c.objective < best.1.objective) {
+                if replaces(&c, &best.1) {
                     best = (r.clone(), c);
                 }
             }
@@ -332,4 +340,30 @@ fn cg_stats(cg: &CgOutcome) -> Vec<(String, String)> {
         s.push(("cg_note".into(), n.clone()));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_feasible_plan_replaces_the_best() {
+        let cost = |objective: f64, breaks: u32| Cost {
+            objective,
+            breaks,
+            ..Cost::default()
+        };
+        let (good, worse, broken) = (cost(1.3, 0), cost(1.4, 0), cost(1.2, 1));
+        assert!(replaces(&good, &worse));
+        assert!(!replaces(&worse, &good));
+        assert!(
+            !replaces(&broken, &good),
+            "an infeasible plan scoring lower"
+        );
+        assert!(
+            replaces(&worse, &broken),
+            "any feasible plan over an infeasible one"
+        );
+        assert!(!replaces(&broken, &cost(1.5, 2)));
+    }
 }

@@ -8,12 +8,14 @@
 
 use std::cmp::Ordering as Order;
 use std::collections::{BTreeMap, BinaryHeap, HashSet};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use super::cg::{self, CgOptions, CgOutcome, Hot};
 use super::column::{self, Column, Key};
 use super::master::{self, Layout};
+use super::options::Duals;
 use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop};
 use crate::instance::Instance;
@@ -27,6 +29,8 @@ struct Open {
     bound: f64,
     order: usize,
     segs: Vec<Segment>,
+    /// The duals of the part it was split from.
+    duals: Option<Arc<Duals>>,
 }
 
 impl PartialEq for Open {
@@ -68,7 +72,9 @@ pub fn solve(
     if opts.max_nodes == 0 {
         return root;
     }
-    let mut best: Option<(Vec<Stop>, Cost)> = root.plan.clone();
+    // Only a feasible plan bounds the tree (the integer master of a root
+    // that did not converge may use artificial columns).
+    let mut best: Option<(Vec<Stop>, Cost)> = root.plan.clone().filter(|p| p.1.feasible());
     let mut u = upper
         .into_iter()
         .chain(best.as_ref().map(|b| b.1.objective));
@@ -104,8 +110,12 @@ pub fn solve(
     let mut heap = BinaryHeap::new();
     let mut order = 0;
     let mut stuck: Vec<f64> = Vec::new();
-    match split(inst, &full, &pool, &root.x, root.lp, ub, opts) {
-        Some(children) => push(&mut heap, &mut order, children, root_bound),
+    let (cols, x) = usable(inst, &full, (&pool, &root.x, &root.duals), ub, opts);
+    match split(inst, &full, &cols, &x, root.lp, ub, opts) {
+        Some(children) => {
+            let duals = root.duals.clone().map(Arc::new);
+            push(&mut heap, &mut order, children, root_bound, duals);
+        }
         None => stuck.push(root_bound),
     }
     let warm_of =
@@ -155,7 +165,10 @@ pub fn solve(
             match children {
                 // Stopped by the deadline before it converged: open as it is.
                 _ if !out.converged && out_of_time() => heap.push(Open { bound: b, ..open }),
-                Some(children) => push(&mut heap, &mut order, children, b),
+                Some(children) => {
+                    let duals = out.duals.take().map(Arc::new);
+                    push(&mut heap, &mut order, children, b, duals);
+                }
                 None => stuck.push(b),
             }
         }
@@ -173,7 +186,7 @@ pub fn solve(
     if best.as_ref().is_some_and(|b| {
         root.plan
             .as_ref()
-            .is_none_or(|p| b.1.objective < p.1.objective)
+            .is_none_or(|p| super::replaces(&b.1, &p.1))
     }) {
         root.plan = best;
     }
@@ -198,9 +211,17 @@ fn solve_parts(
     cancel: &AtomicBool,
 ) -> Vec<(CgOutcome, Option<Vec<Vec<Segment>>>)> {
     let one = |open: &Open| {
+        // The routes of the pool that fit the part and that a plan better
+        // than `ub` may use by the parent's duals.
+        let lay = Layout::new(inst, &open.segs, opts.caps);
         let seed: Vec<Column> = pool
             .iter()
             .filter(|c| column::fits(&open.segs[c.seg], c))
+            .filter(|c| {
+                open.duals
+                    .as_ref()
+                    .is_none_or(|d| lay.may_use(inst, d, c, ub))
+            })
             .cloned()
             .collect();
         let out = cg::node(inst, &open.segs, seed, route, Some(ub), child, cancel);
@@ -214,7 +235,8 @@ fn solve_parts(
         let children = (!closed)
             .then(|| {
                 let narrow = narrowed(open.segs.clone(), &out);
-                split(inst, &narrow, &out.pool, &out.x, out.lp, ub, opts)
+                let (cols, x) = usable(inst, &narrow, (&out.pool, &out.x, &out.duals), ub, opts);
+                split(inst, &narrow, &cols, &x, out.lp, ub, opts)
             })
             .flatten();
         (out, children)
@@ -222,14 +244,41 @@ fn solve_parts(
     super::side_by_side(batch, one)
 }
 
-/// Opens the parts `children` of a part whose bound is `bound`.
-fn push(heap: &mut BinaryHeap<Open>, order: &mut usize, children: Vec<Vec<Segment>>, bound: f64) {
+/// The columns of a node (over segments `segs`: its columns, their LP
+/// values and its duals) that its LP solution uses or that a plan better
+/// than `ub` may use by its duals, with their LP values.
+fn usable(
+    inst: &Instance,
+    segs: &[Segment],
+    (cols, x, duals): (&[Column], &[f64], &Option<Duals>),
+    ub: f64,
+    opts: &CgOptions,
+) -> (Vec<Column>, Vec<f64>) {
+    let lay = Layout::new(inst, segs, opts.caps);
+    cols.iter()
+        .enumerate()
+        .map(|(j, c)| (c, x.get(j).copied().unwrap_or(0.0)))
+        .filter(|&(c, v)| v > EPS || duals.as_ref().is_none_or(|d| lay.may_use(inst, d, c, ub)))
+        .map(|(c, v)| (c.clone(), v))
+        .unzip()
+}
+
+/// Opens the parts `children` of a part whose bound is `bound` and
+/// duals `duals`.
+fn push(
+    heap: &mut BinaryHeap<Open>,
+    order: &mut usize,
+    children: Vec<Vec<Segment>>,
+    bound: f64,
+    duals: Option<Arc<Duals>>,
+) {
     for segs in children {
         *order += 1;
         heap.push(Open {
             bound,
             order: *order,
             segs,
+            duals: duals.clone(),
         });
     }
 }

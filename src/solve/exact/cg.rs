@@ -10,6 +10,7 @@ use super::column::{self, Column};
 use super::cuts;
 use super::enumerate;
 use super::master::{self, Layout};
+use super::options::Duals;
 pub use super::options::{CgOptions, CgOutcome, Hot};
 use super::pricing::{self, neighbourhoods};
 use super::segments::{self, Segment};
@@ -379,6 +380,11 @@ pub(crate) fn node(
     out.columns = cols.len();
     out.pool.clone_from(&cols);
     out.lagrangian = best;
+    out.duals = last.as_ref().map(|(y, mins, l)| Duals {
+        y: y.clone(),
+        mins: mins.clone(),
+        bound: *l,
+    });
     // A bound from a horizon holds for plans better than `upper` only.
     out.bound = best.map(|b| {
         let b = b - 1e-9 * b.abs().max(1.0);

@@ -23,6 +23,7 @@
 use highs::{Col, ColProblem, HighsModelStatus, Row, Sense};
 
 use super::column::Column;
+use super::options::Duals;
 use super::pricing::Prices;
 use super::segments::Segment;
 use crate::instance::{Instance, Kind};
@@ -136,6 +137,26 @@ impl Layout {
             }
         });
         out
+    }
+
+    /// A column's reduced cost under clamped duals `y`, without its
+    /// segment's convexity dual (as pricing finds it).
+    pub fn reduced(&self, inst: &Instance, c: &Column, y: &[f64]) -> f64 {
+        let priced: f64 = self
+            .coefficients(inst, c)
+            .into_iter()
+            .filter(|&(r, _)| r != c.seg)
+            .map(|(r, a)| a * y.get(r).copied().unwrap_or(0.0))
+            .sum();
+        c.cost - priced
+    }
+
+    /// Whether a plan of f at most `ub` can use column `c`: a plan through
+    /// it is bounded by the Lagrangian bound of `d` with `c`'s reduced cost
+    /// in place of its segment's least one.
+    pub fn may_use(&self, inst: &Instance, d: &Duals, c: &Column, ub: f64) -> bool {
+        let tol = 1e-9 * ub.abs().max(1.0);
+        d.bound - d.mins[c.seg] + self.reduced(inst, c, &d.y) <= ub + tol
     }
 
     /// Adds the subset-row cut over the events of `set`.

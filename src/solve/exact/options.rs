@@ -138,4 +138,16 @@ pub struct CgOutcome {
     pub(crate) pool: Vec<super::column::Column>,
     /// The last master LP's values of the first columns of `pool`.
     pub(crate) x: Vec<f64>,
+    /// The duals of the round that gave `lagrangian`, with what they price.
+    pub(crate) duals: Option<Duals>,
+}
+
+/// Duals of the master `y` with each segment's least reduced cost under
+/// them (`mins`, without the convexity duals, or a lower bound on it) and
+/// the Lagrangian bound they give.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Duals {
+    pub y: Vec<f64>,
+    pub mins: Vec<f64>,
+    pub bound: f64,
 }
