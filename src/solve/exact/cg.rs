@@ -124,7 +124,7 @@ pub(crate) fn node(
     let tol = upper.map_or(0.0, |u| 1e-9 * u.abs().max(1.0));
     let mut best: Option<f64> = None;
     // The best exact round's duals, least reduced costs and bound.
-    let mut last: Option<(Vec<f64>, Vec<f64>, f64)> = None;
+    let mut last: Option<Duals> = None;
     // Heuristic pricing while it finds columns, then exact pricing.
     let mut heuristic = true;
     // Per segment, the events elementary pricing keeps in its memory once
@@ -355,7 +355,11 @@ pub(crate) fn node(
                     }
                 }
             }
-            last = Some((lp.duals.clone(), mins.clone(), l));
+            last = Some(Duals {
+                y: lp.duals.clone(),
+                mins: mins.clone(),
+                bound: l,
+            });
         }
         out.secs[2] += t.elapsed().as_secs_f64();
         if added == 0 {
@@ -380,11 +384,7 @@ pub(crate) fn node(
     out.columns = cols.len();
     out.pool.clone_from(&cols);
     out.lagrangian = best;
-    out.duals = last.as_ref().map(|(y, mins, l)| Duals {
-        y: y.clone(),
-        mins: mins.clone(),
-        bound: *l,
-    });
+    out.duals.clone_from(&last);
     // A bound from a horizon holds for plans better than `upper` only.
     out.bound = best.map(|b| {
         let b = b - 1e-9 * b.abs().max(1.0);
@@ -412,7 +412,7 @@ pub(crate) fn node(
             }
         }
     }
-    let (Some(u), Some((y, mins, l)), true) = (upper, last, out.converged) else {
+    let (Some(u), Some(Duals { y, mins, bound: l }), true) = (upper, last, out.converged) else {
         if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) {
             out.plan = integer_plan(inst, &lay, &cols, left(opts), &[]).map(|p| (p.0, p.1));
         }
