@@ -432,11 +432,24 @@ fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
     // Strong branching or the fixed order; one node at a time, or two side
     // by side (the root's segments priced two at a time too).
     let strong = CgOptions::default().strong;
-    for (strong, threads) in [(strong, 1), (0, 1), (strong, 2)] {
+    // With a deadline (one that is never reached) two threads take parts as
+    // they free up instead of in batches.
+    let far = || Some(std::time::Instant::now() + std::time::Duration::from_secs(3600));
+    // And with probing: the best two candidates scored after pricing.
+    for (strong, probe, threads, deadline) in [
+        (strong, 0, 1, None),
+        (0, 0, 1, None),
+        (strong, 0, 2, None),
+        (strong, 0, 2, far()),
+        (strong, 2, 1, None),
+    ] {
         let (mut feasible, mut closed, mut branched, mut nodes) = (0, 0, 0, 0);
         for Tiny { seed, inst, f, .. } in feasible_tiny_trips() {
             feasible += 1;
-            let what = format!("tiny {seed} (strong {strong}, threads {threads})");
+            let what = format!(
+                "tiny {seed} (strong {strong}, probe {probe}, threads {threads}, deadline {})",
+                deadline.is_some()
+            );
             let warm = bfd::bfd_route(&inst);
             let cost = evaluate(&inst, &warm);
             let upper = cost.feasible().then_some(cost.objective);
@@ -444,7 +457,9 @@ fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
                 enumerate: 0,
                 max_nodes: 500,
                 strong,
+                probe,
                 threads,
+                tree_deadline: deadline,
                 ..CgOptions::default()
             };
             let out = branch_and_price(&inst, &warm, upper, &opts, &AtomicBool::new(false));
@@ -471,8 +486,9 @@ fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
             }
         }
         eprintln!(
-            "strong {strong}, threads {threads}: {feasible} feasible, {closed} proven by branch-and-price, \
-             {branched} branched, {nodes} nodes"
+            "strong {strong}, probe {probe}, threads {threads}, deadline {}: {feasible} feasible, {closed} proven by branch-and-price, \
+             {branched} branched, {nodes} nodes",
+            deadline.is_some()
         );
         assert!(feasible >= 20, "{feasible} feasible");
         assert!(branched >= 1, "no trip needed branching");

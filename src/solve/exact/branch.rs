@@ -10,6 +10,7 @@ use std::cmp::Ordering as Order;
 use std::collections::{BTreeMap, BinaryHeap, HashSet};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Condvar, Mutex, PoisonError};
 use std::time::Instant;
 
 use super::cg::{self, CgOptions, CgOutcome, Hot};
@@ -74,7 +75,7 @@ pub fn solve(
     }
     // Only a feasible plan bounds the tree (the integer master of a root
     // that did not converge may use artificial columns).
-    let mut best: Option<(Vec<Stop>, Cost)> = root.plan.clone().filter(|p| p.1.feasible());
+    let best: Option<(Vec<Stop>, Cost)> = root.plan.clone().filter(|p| p.1.feasible());
     let mut u = upper
         .into_iter()
         .chain(best.as_ref().map(|b| b.1.objective));
@@ -82,12 +83,11 @@ pub fn solve(
         return root;
     };
     ub = u.fold(ub, f64::min);
-    let done = |b: f64, ub: f64| super::proves(ub, b);
     let Some(root_bound) = node_bound(&root) else {
         return root;
     };
-    if root.proven || root.infeasible || done(root_bound, ub) {
-        root.proven |= done(root_bound, ub);
+    if root.proven || root.infeasible || super::proves(ub, root_bound) {
+        root.proven |= super::proves(ub, root_bound);
         return root;
     }
     let full = narrowed(segs, &root);
@@ -105,112 +105,245 @@ pub fn solve(
         deadline: opts.tree_deadline.or(opts.deadline),
         ..*opts
     };
-    let mut pool: Vec<Column> = std::mem::take(&mut root.pool);
-    let mut seen: HashSet<Key> = pool.iter().map(Column::key).collect();
-    let mut heap = BinaryHeap::new();
-    let mut order = 0;
-    let mut stuck: Vec<f64> = Vec::new();
+    let mut tree = Tree {
+        heap: BinaryHeap::new(),
+        order: 0,
+        stuck: Vec::new(),
+        pool: Vec::new(),
+        seen: HashSet::new(),
+        best,
+        ub,
+        solved: 0,
+        labels: 0,
+    };
+    let pool = std::mem::take(&mut root.pool);
     let (cols, x) = usable(inst, &full, (&pool, &root.x, &root.duals), ub, opts);
-    match split(inst, &full, &cols, &x, root.lp, ub, opts) {
-        Some(children) => {
-            let duals = root.duals.clone().map(Arc::new);
-            push(&mut heap, &mut order, children, root_bound, duals);
+    tree.add(pool);
+    match split(inst, &full, &cols, &x, root.lp, ub, opts, cancel) {
+        Some((children, found)) => {
+            tree.add(found);
+            tree.open(children, root_bound, root.duals.clone().map(Arc::new));
         }
-        None => stuck.push(root_bound),
+        None => tree.stuck.push(root_bound),
     }
-    let warm_of =
-        |best: &Option<(Vec<Stop>, Cost)>| best.as_ref().map_or(warm.to_vec(), |b| b.0.clone());
-    let (mut solved, mut labels) = (0, 0);
-    let out_of_time =
-        || cancel.load(Ordering::Relaxed) || child.deadline.is_some_and(|d| Instant::now() >= d);
-    let workers = opts.threads.max(1);
-    loop {
-        // The best open parts not closed by the best plan, one per worker.
-        let room = opts.max_nodes.saturating_sub(solved).min(workers);
-        let mut batch = Vec::new();
-        while batch.len() < room.max(1) {
-            match heap.pop() {
-                Some(open) if done(open.bound, ub) => {}
-                Some(open) => batch.push(open),
-                None => break,
-            }
-        }
-        if batch.is_empty() {
-            break;
-        }
-        if room == 0 || out_of_time() {
-            heap.extend(batch);
-            break;
-        }
-        solved += batch.len();
-        let route = warm_of(&best);
-        let outcomes = solve_parts(inst, &batch, &pool, &route, ub, &child, opts, cancel);
-        for (open, (mut out, children)) in batch.into_iter().zip(outcomes) {
-            labels += out.labels;
-            if let Some((r, c)) = out.plan.take() {
-                if c.feasible() && c.objective < ub {
-                    ub = c.objective;
-                    best = Some((r, c));
-                }
-            }
-            let b = node_bound(&out).map_or(open.bound, |b| b.max(open.bound));
-            if out.proven || out.infeasible || done(b, ub) {
-                continue;
-            }
-            for c in std::mem::take(&mut out.pool) {
-                if seen.insert(c.key()) {
-                    pool.push(c);
-                }
-            }
-            match children {
-                // Stopped by the deadline before it converged: open as it is.
-                _ if !out.converged && out_of_time() => heap.push(Open { bound: b, ..open }),
-                Some(children) => {
-                    let duals = out.duals.take().map(Arc::new);
-                    push(&mut heap, &mut order, children, b, duals);
-                }
-                None => stuck.push(b),
-            }
-        }
+    let run = Run {
+        inst,
+        warm,
+        child: &child,
+        opts,
+        cancel,
+    };
+    if opts.threads <= 1 || child.deadline.is_none() {
+        tree = run.in_batches(tree);
+    } else {
+        tree = run.as_workers_free_up(tree);
     }
-    let open: Vec<f64> = heap
+    let open: Vec<f64> = tree
+        .heap
         .iter()
         .map(|o| o.bound)
-        .chain(stuck.iter().copied())
-        .filter(|&b| !done(b, ub))
+        .chain(tree.stuck.iter().copied())
+        .filter(|&b| !super::proves(tree.ub, b))
         .collect();
-    let lower = open.iter().copied().fold(ub, f64::min);
-    root.tree = (solved, open.len());
-    root.labels += labels;
-    root.columns = pool.len();
-    if best.as_ref().is_some_and(|b| {
+    let lower = open.iter().copied().fold(tree.ub, f64::min);
+    root.tree = (tree.solved, open.len());
+    root.labels += tree.labels;
+    root.columns = tree.pool.len();
+    if tree.best.as_ref().is_some_and(|b| {
         root.plan
             .as_ref()
             .is_none_or(|p| super::replaces(&b.1, &p.1))
     }) {
-        root.plan = best;
+        root.plan = tree.best;
     }
     root.bound = Some(root.bound.map_or(lower, |r| r.max(lower)));
     root.proven = open.is_empty();
     root
 }
 
-/// Solves the parts `batch` side by side (one thread each), each from the
-/// columns of `pool` that fit it and the plan `route`, with the best plan's
-/// objective `ub`: each part's outcome and, unless it closed, its split
-/// (with `ub` or the part's own plan, whichever is better).
-#[allow(clippy::too_many_arguments)]
-fn solve_parts(
-    inst: &Instance,
-    batch: &[Open],
-    pool: &[Column],
-    route: &[Stop],
+/// The open parts of the tree and what it found so far.
+struct Tree {
+    heap: BinaryHeap<Open>,
+    /// Parts opened so far (the order of the next one).
+    order: usize,
+    /// Bounds of parts left open with no branching candidate.
+    stuck: Vec<f64>,
+    /// The routes found so far, each once.
+    pool: Vec<Arc<Column>>,
+    seen: HashSet<Key>,
+    /// The best feasible plan found and the objective that bounds the tree.
+    best: Option<(Vec<Stop>, Cost)>,
     ub: f64,
-    child: &CgOptions,
-    opts: &CgOptions,
-    cancel: &AtomicBool,
-) -> Vec<(CgOutcome, Option<Vec<Vec<Segment>>>)> {
-    let one = |open: &Open| {
+    /// Parts taken to be solved.
+    solved: usize,
+    labels: usize,
+}
+
+/// A solved part: its outcome and, unless it closed, its split with the
+/// routes found while choosing it.
+type Solved = (CgOutcome, Option<(Vec<Vec<Segment>>, Vec<Column>)>);
+
+impl Tree {
+    /// Adds the routes not in the pool yet.
+    fn add(&mut self, cols: Vec<Column>) {
+        for c in cols {
+            if self.seen.insert(c.key()) {
+                self.pool.push(Arc::new(c));
+            }
+        }
+    }
+
+    /// Opens the parts `children` of a part whose bound is `bound` and
+    /// duals `duals`.
+    fn open(&mut self, children: Vec<Vec<Segment>>, bound: f64, duals: Option<Arc<Duals>>) {
+        for segs in children {
+            self.order += 1;
+            self.heap.push(Open {
+                bound,
+                order: self.order,
+                segs,
+                duals: duals.clone(),
+            });
+        }
+    }
+
+    /// The open part of the least bound that the best plan does not close.
+    fn take(&mut self) -> Option<Open> {
+        while let Some(open) = self.heap.pop() {
+            if !super::proves(self.ub, open.bound) {
+                self.solved += 1;
+                return Some(open);
+            }
+        }
+        None
+    }
+
+    /// Files the outcome of part `open`: a better plan, the part closed,
+    /// opened again as it was (stopped by the deadline, `out_of_time`),
+    /// split, or left open without a candidate.
+    fn file(&mut self, open: Open, (mut out, children): Solved, out_of_time: bool) {
+        self.labels += out.labels;
+        if let Some((r, c)) = out.plan.take() {
+            if c.feasible() && c.objective < self.ub {
+                self.ub = c.objective;
+                self.best = Some((r, c));
+            }
+        }
+        let b = node_bound(&out).map_or(open.bound, |b| b.max(open.bound));
+        if out.proven || out.infeasible || super::proves(self.ub, b) {
+            return;
+        }
+        self.add(std::mem::take(&mut out.pool));
+        match children {
+            // Stopped by the deadline before it converged: open as it is.
+            _ if !out.converged && out_of_time => self.heap.push(Open { bound: b, ..open }),
+            Some((children, found)) => {
+                self.add(found);
+                self.open(children, b, out.duals.take().map(Arc::new));
+            }
+            None => self.stuck.push(b),
+        }
+    }
+}
+
+/// What solving the tree's parts needs.
+struct Run<'a> {
+    inst: &'a Instance,
+    warm: &'a [Stop],
+    child: &'a CgOptions,
+    opts: &'a CgOptions,
+    cancel: &'a AtomicBool,
+}
+
+impl Run<'_> {
+    fn out_of_time(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+            || self.child.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    /// The parts of the least bounds, one per thread, solved side by side,
+    /// their outcomes filed in the order they were taken: the tree of one
+    /// thread is the tree solved part by part, and without a deadline it is
+    /// the same tree on every run.
+    fn in_batches(&self, mut tree: Tree) -> Tree {
+        let workers = self.opts.threads.max(1);
+        loop {
+            let room = self.opts.max_nodes.saturating_sub(tree.solved).min(workers);
+            if room == 0 || self.out_of_time() {
+                return tree;
+            }
+            let batch: Vec<Open> = (0..room).map_while(|_| tree.take()).collect();
+            if batch.is_empty() {
+                return tree;
+            }
+            let (route, ub) = (tree.route(self.warm), tree.ub);
+            let pool = &tree.pool;
+            let outcomes = super::side_by_side(&batch, |open| self.part(open, pool, &route, ub));
+            for (open, solved) in batch.into_iter().zip(outcomes) {
+                tree.file(open, solved, self.out_of_time());
+            }
+        }
+    }
+
+    /// One worker per thread, each taking the open part of the least bound
+    /// as soon as it is free and filing its outcome when it is solved (no
+    /// thread waits for another's part; the tree depends on which part
+    /// finishes first, so this is for runs with a deadline only).
+    fn as_workers_free_up(&self, tree: Tree) -> Tree {
+        let state = Mutex::new(Shared {
+            tree,
+            busy: 0,
+            failed: false,
+        });
+        let freed = Condvar::new();
+        let lock = || state.lock().unwrap_or_else(PoisonError::into_inner);
+        let work = || {
+            let mut g = lock();
+            loop {
+                if g.failed || g.tree.solved >= self.opts.max_nodes || self.out_of_time() {
+                    break;
+                }
+                let Some(open) = g.tree.take() else {
+                    if g.busy == 0 {
+                        break;
+                    }
+                    g = freed.wait(g).unwrap_or_else(PoisonError::into_inner);
+                    continue;
+                };
+                g.busy += 1;
+                let (pool, route, ub) = (g.tree.pool.clone(), g.tree.route(self.warm), g.tree.ub);
+                drop(g);
+                let solved = {
+                    let _on_panic = Failed(&state, &freed);
+                    self.part(&open, &pool, &route, ub)
+                };
+                g = lock();
+                g.busy -= 1;
+                g.tree.file(open, solved, self.out_of_time());
+                freed.notify_all();
+            }
+            // Those waiting for parts may stop too.
+            freed.notify_all();
+        };
+        std::thread::scope(|sc| {
+            let work = &work;
+            for _ in 1..self.opts.threads {
+                sc.spawn(work);
+            }
+            work();
+        });
+        state
+            .into_inner()
+            .unwrap_or_else(PoisonError::into_inner)
+            .tree
+    }
+
+    /// Solves part `open` from the routes of `pool` that fit it and the
+    /// plan `route`, with the best plan's objective `ub`: its outcome and,
+    /// unless it closed, its split (with `ub` or the part's own plan,
+    /// whichever is better).
+    fn part(&self, open: &Open, pool: &[Arc<Column>], route: &[Stop], ub: f64) -> Solved {
+        let (inst, opts) = (self.inst, self.opts);
         // The routes of the pool that fit the part and that a plan better
         // than `ub` may use by the parent's duals.
         let lay = Layout::new(inst, &open.segs, opts.caps);
@@ -222,9 +355,17 @@ fn solve_parts(
                     .as_ref()
                     .is_none_or(|d| lay.may_use(inst, d, c, ub))
             })
-            .cloned()
+            .map(|c| Column::clone(c))
             .collect();
-        let out = cg::node(inst, &open.segs, seed, route, Some(ub), child, cancel);
+        let out = cg::node(
+            inst,
+            &open.segs,
+            seed,
+            route,
+            Some(ub),
+            self.child,
+            self.cancel,
+        );
         let ub = out
             .plan
             .as_ref()
@@ -236,12 +377,39 @@ fn solve_parts(
             .then(|| {
                 let narrow = narrowed(open.segs.clone(), &out);
                 let (cols, x) = usable(inst, &narrow, (&out.pool, &out.x, &out.duals), ub, opts);
-                split(inst, &narrow, &cols, &x, out.lp, ub, opts)
+                split(inst, &narrow, &cols, &x, out.lp, ub, opts, self.cancel)
             })
             .flatten();
         (out, children)
-    };
-    super::side_by_side(batch, one)
+    }
+}
+
+impl Tree {
+    /// The plan the parts start from: the best one, or the warm start.
+    fn route(&self, warm: &[Stop]) -> Vec<Stop> {
+        self.best.as_ref().map_or(warm.to_vec(), |b| b.0.clone())
+    }
+}
+
+/// The tree as the workers share it, how many of them are solving a part,
+/// and whether one of them failed (panicked).
+struct Shared {
+    tree: Tree,
+    busy: usize,
+    failed: bool,
+}
+
+/// Marks the workers' state failed when dropped by a panic, so that the
+/// others stop instead of waiting for the part that never comes.
+struct Failed<'a>(&'a Mutex<Shared>, &'a Condvar);
+
+impl Drop for Failed<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.lock().unwrap_or_else(PoisonError::into_inner).failed = true;
+            self.1.notify_all();
+        }
+    }
 }
 
 /// The columns of a node (over segments `segs`: its columns, their LP
@@ -261,26 +429,6 @@ fn usable(
         .filter(|&(c, v)| v > EPS || duals.as_ref().is_none_or(|d| lay.may_use(inst, d, c, ub)))
         .map(|(c, v)| (c.clone(), v))
         .unzip()
-}
-
-/// Opens the parts `children` of a part whose bound is `bound` and
-/// duals `duals`.
-fn push(
-    heap: &mut BinaryHeap<Open>,
-    order: &mut usize,
-    children: Vec<Vec<Segment>>,
-    bound: f64,
-    duals: Option<Arc<Duals>>,
-) {
-    for segs in children {
-        *order += 1;
-        heap.push(Open {
-            bound,
-            order: *order,
-            segs,
-            duals: duals.clone(),
-        });
-    }
 }
 
 /// The bound a node's outcome gives for the plans of the node better than
@@ -303,7 +451,10 @@ type Candidate = (usize, (usize, usize, usize));
 /// these, the one whose two parts' restricted master LPs (over the columns
 /// of `cols` that fit them) rise most above `parent`, the product of the
 /// two rises (Achterberg's product score), each capped at `ub`; past the
-/// tree's deadline only the first of them is tried. `None`
+/// tree's deadline only the first of them is tried. With `probe` > 0, the
+/// best `probe` of them by that score are scored again with their parts'
+/// LPs after heuristic pricing (`cg::node` with `heuristic_only`), and the
+/// routes those found for the chosen split come back with it. `None`
 /// when all of these are whole (routes that differ only in order), or the
 /// LP used no route.
 #[allow(clippy::too_many_arguments)]
@@ -315,12 +466,13 @@ fn split(
     parent: Option<f64>,
     ub: f64,
     opts: &CgOptions,
-) -> Option<Vec<Vec<Segment>>> {
+    cancel: &AtomicBool,
+) -> Option<(Vec<Vec<Segment>>, Vec<Column>)> {
     let cands = candidates(segs, cols, x);
     let first = cands.first()?;
     let (Some(parent), true) = (parent, opts.strong > 1 && cands.len() > 1) else {
         let (kind, (a, b, c)) = first.1;
-        return Some(children(segs, kind, a, b, c));
+        return Some((children(segs, kind, a, b, c), Vec::new()));
     };
     let mut by_share = cands.clone();
     by_share.sort_by(|a, b| b.0.total_cmp(&a.0).then_with(|| a.1.cmp(&b.1)));
@@ -338,6 +490,7 @@ fn split(
         .solve(inst, &lay, cols, STRONG_LP_S.min(left()))
         .is_some();
     let mut best: Option<(f64, Vec<Vec<Segment>>)> = None;
+    let mut scored: Vec<(f64, Vec<Vec<Segment>>)> = Vec::new();
     for &(_, (kind, (a, b, c))) in by_share.iter().take(opts.strong) {
         if left() <= 0.0 && best.is_some() {
             break;
@@ -356,11 +509,55 @@ fn split(
         let score = rise(&kids[0]) * rise(&kids[1]);
         // Ties (within the LPs' round-off) go to the first candidate.
         if best.as_ref().is_none_or(|b| score > b.0 * (1.0 + TIE)) {
-            best = Some((score, kids));
+            best = Some((score, kids.clone()));
+        }
+        scored.push((score, kids));
+    }
+    if opts.probe == 0 || scored.len() < 2 || left() <= 0.0 {
+        return best.map(|b| (b.1, Vec::new()));
+    }
+    // The best by the restricted LPs, scored again by their parts' LPs
+    // after heuristic pricing (the restricted LPs lack the routes a part
+    // needs most: measured, a part predicted to rise by 0.036 rose by 0).
+    scored.sort_by(|a, b| b.0.total_cmp(&a.0));
+    scored.truncate(opts.probe);
+    let probe_opts = CgOptions {
+        enumerate: 0,
+        threads: 1,
+        heuristic_only: true,
+        max_rounds: PROBE_ROUNDS,
+        max_nodes: 0,
+        hot: Hot::All,
+        deadline,
+        ..*opts
+    };
+    let mut chosen: Option<(f64, Vec<Vec<Segment>>, Vec<Column>)> = None;
+    for (_, kids) in scored {
+        if left() <= 0.0 && chosen.is_some() {
+            break;
+        }
+        let mut found = Vec::new();
+        let mut rise = |part: &[Segment]| {
+            let seed: Vec<Column> = cols
+                .iter()
+                .filter(|c| column::fits(&part[c.seg], c))
+                .cloned()
+                .collect();
+            let known = seed.len();
+            let out = cg::node(inst, part, seed, &[], Some(ub), &probe_opts, cancel);
+            found.extend(out.pool.into_iter().skip(known));
+            (out.lp.map_or(ub, |v| v.min(ub)) - parent).max(1e-9)
+        };
+        let score = rise(&kids[0]) * rise(&kids[1]);
+        if chosen.as_ref().is_none_or(|b| score > b.0 * (1.0 + TIE)) {
+            chosen = Some((score, kids, found));
         }
     }
-    best.map(|b| b.1)
+    chosen.map(|c| (c.1, c.2))
 }
+
+/// Rounds of heuristic pricing a probed part gets at most.
+const PROBE_ROUNDS: usize = 10;
 
 /// Relative difference below which two strong-branching scores tie.
 const TIE: f64 = 1e-6;

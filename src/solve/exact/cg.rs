@@ -290,6 +290,9 @@ pub(crate) fn node(
         out.secs[1] += t.elapsed().as_secs_f64();
         if heuristic {
             heuristic = added > 0;
+            if !heuristic && opts.heuristic_only {
+                break;
+            }
             continue;
         }
         if deferred {
@@ -413,7 +416,7 @@ pub(crate) fn node(
         }
     }
     let (Some(u), Some(Duals { y, mins, bound: l }), true) = (upper, last, out.converged) else {
-        if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) {
+        if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) && !opts.heuristic_only {
             out.plan = integer_plan(inst, &lay, &cols, left(opts), &[]).map(|p| (p.0, p.1));
         }
         return out;

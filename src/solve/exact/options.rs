@@ -43,6 +43,12 @@ pub struct CgOptions {
     /// Strong branching: the branching candidates whose parts' restricted
     /// master LPs are solved to pick one (0 or 1: the first by the fixed order).
     pub strong: usize,
+    /// Of the strong-branching candidates, the best this many by their
+    /// restricted LPs are scored again by their parts' LPs after heuristic
+    /// pricing (0: none).
+    pub probe: usize,
+    /// Heuristic pricing only: stop when it finds no route (no bound).
+    pub heuristic_only: bool,
     /// The tree stops here (`None`: at `deadline`); the root keeps `deadline`.
     pub tree_deadline: Option<Instant>,
     /// Tree nodes solved side by side, one thread each (1: one at a time).
@@ -81,6 +87,8 @@ impl Default for CgOptions {
             cuts_per_round: 16,
             max_nodes: 100_000,
             strong: 16,
+            probe: 0,
+            heuristic_only: false,
             tree_deadline: None,
             threads: 1,
             hot: Hot::Tree,

@@ -45,6 +45,7 @@ pub(super) const EXACT_KEYS: &[&str] = &[
     "elementary",
     "dssr",
     "strong",
+    "probe",
     "root",
     "threads",
     "hot",
@@ -59,7 +60,9 @@ pub(super) const EXACT_KEYS: &[&str] = &[
 /// state-space relaxation where that takes too many labels (`on`, the
 /// default), always decrementally (`always`) or with the whole memory (`off`);
 /// `strong`, the
-/// candidates strong branching tries (0: none); `root`, the share of the
+/// candidates strong branching tries (0: none); `probe`, the best of them
+/// scored again after heuristic pricing of their parts (0, the default:
+/// none); `root`, the share of the
 /// time the root alone may use (its listing and integer master included);
 /// `threads`, the tree nodes solved side by side (0, the default: one per core);
 /// `hot`, the column generation's master LPs re-solved from the last
@@ -89,6 +92,7 @@ pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError>
                 }
             }
             "strong" => e.cg.strong = number(key, value, "a whole number of candidates")?,
+            "probe" => e.cg.probe = number(key, value, "a whole number of candidates")?,
             "threads" => e.cg.threads = number(key, value, "a whole number of threads")?,
             "hot" => {
                 e.cg.hot = match value.to_ascii_lowercase().as_str() {
