@@ -435,26 +435,29 @@ fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
     // With a deadline (one that is never reached) two threads take parts as
     // they free up instead of in batches.
     let far = || Some(std::time::Instant::now() + std::time::Duration::from_secs(3600));
-    // And with probing: the best two candidates scored after pricing.
-    for (strong, probe, threads, deadline) in [
-        (strong, 0, 1, None),
-        (0, 0, 1, None),
-        (strong, 0, 2, None),
-        (strong, 0, 2, far()),
-        (strong, 2, 1, None),
+    // And with probing: the best two candidates scored after pricing; and
+    // with the root's listing, which then runs beside the tree.
+    for (strong, probe, threads, deadline, enumerate) in [
+        (strong, 0, 1, None, 0),
+        (0, 0, 1, None, 0),
+        (strong, 0, 2, None, 0),
+        (strong, 0, 2, far(), 0),
+        (strong, 2, 1, None, 0),
+        (strong, 0, 2, far(), 1000),
     ] {
         let (mut feasible, mut closed, mut branched, mut nodes) = (0, 0, 0, 0);
+        let mut listed = 0;
         for Tiny { seed, inst, f, .. } in feasible_tiny_trips() {
             feasible += 1;
             let what = format!(
-                "tiny {seed} (strong {strong}, probe {probe}, threads {threads}, deadline {})",
+                "tiny {seed} (strong {strong}, probe {probe}, threads {threads}, deadline {}, listing {enumerate})",
                 deadline.is_some()
             );
             let warm = bfd::bfd_route(&inst);
             let cost = evaluate(&inst, &warm);
             let upper = cost.feasible().then_some(cost.objective);
             let opts = CgOptions {
-                enumerate: 0,
+                enumerate,
                 max_nodes: 500,
                 strong,
                 probe,
@@ -477,6 +480,7 @@ fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
             }
             branched += usize::from(out.tree.0 > 0);
             nodes += out.tree.0;
+            listed += usize::from(out.enumerated > 0);
             if out.proven {
                 closed += 1;
                 assert!(
@@ -486,12 +490,18 @@ fn branch_and_price_without_listing_finds_and_proves_the_tiny_optima() {
             }
         }
         eprintln!(
-            "strong {strong}, probe {probe}, threads {threads}, deadline {}: {feasible} feasible, {closed} proven by branch-and-price, \
-             {branched} branched, {nodes} nodes",
+            "strong {strong}, probe {probe}, threads {threads}, deadline {}, listing {enumerate}: {feasible} feasible, {closed} proven by branch-and-price, \
+             {branched} branched, {nodes} nodes, {listed} listed",
             deadline.is_some()
         );
         assert!(feasible >= 20, "{feasible} feasible");
-        assert!(branched >= 1, "no trip needed branching");
+        // With the listing, whether a trip still branches depends on which
+        // of the two finishes first; the listing must have run.
+        if enumerate == 0 {
+            assert!(branched >= 1, "no trip needed branching");
+        } else {
+            assert!(listed >= 1, "no root listed routes");
+        }
         assert!(10 * closed >= 9 * feasible, "{closed} of {feasible} proven");
     }
 }

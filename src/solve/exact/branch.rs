@@ -69,7 +69,20 @@ pub fn solve(
         return cg::declined(&why);
     }
     let segs = segments::segments(inst);
-    let mut root = cg::node(inst, &segs, Vec::new(), warm, upper, opts, cancel);
+    let (mut root, mut tail) = cg::columns(inst, &segs, Vec::new(), warm, upper, opts, cancel);
+    let deadline = opts.tree_deadline.or(opts.deadline);
+    // With a deadline and threads to spare, the root's gap is closed (its
+    // integer master and listing) beside the tree; else first, as a node's.
+    let beside = opts.threads > 1 && opts.max_nodes > 0 && deadline.is_some();
+    if !beside {
+        if let Some(t) = tail.take() {
+            root = t.close(root);
+        }
+    }
+    let close = |root: CgOutcome, tail: Option<cg::Tail>| match tail {
+        Some(t) => t.close(root),
+        None => root,
+    };
     if opts.max_nodes == 0 {
         return root;
     }
@@ -80,17 +93,17 @@ pub fn solve(
         .into_iter()
         .chain(best.as_ref().map(|b| b.1.objective));
     let Some(mut ub) = u.next() else {
-        return root;
+        return close(root, tail);
     };
     ub = u.fold(ub, f64::min);
     let Some(root_bound) = node_bound(&root) else {
-        return root;
+        return close(root, tail);
     };
     if root.proven || root.infeasible || super::proves(ub, root_bound) {
         root.proven |= super::proves(ub, root_bound);
-        return root;
+        return close(root, tail);
     }
-    let full = narrowed(segs, &root);
+    let full = narrowed(segs.clone(), &root);
     // Below the root no listing (measured: it cost more nodes than it closed).
     // Nodes are solved side by side, each pricing on one thread.
     let child = CgOptions {
@@ -119,13 +132,9 @@ pub fn solve(
     let pool = std::mem::take(&mut root.pool);
     let (cols, x) = usable(inst, &full, (&pool, &root.x, &root.duals), ub, opts);
     tree.add(pool);
-    match split(inst, &full, &cols, &x, root.lp, ub, opts, cancel) {
-        Some((children, found)) => {
-            tree.add(found);
-            tree.open(children, root_bound, root.duals.clone().map(Arc::new));
-        }
-        None => tree.stuck.push(root_bound),
-    }
+    let root_lp = root.lp;
+    let root_split = || split(inst, &full, &cols, &x, root_lp, ub, opts, cancel);
+    let root_duals = root.duals.clone().map(Arc::new);
     let run = Run {
         inst,
         warm,
@@ -133,10 +142,17 @@ pub fn solve(
         opts,
         cancel,
     };
-    if opts.threads <= 1 || child.deadline.is_none() {
-        tree = run.in_batches(tree);
+    if beside {
+        let first = tail.map(|t| (t, root.clone()));
+        let (grown, closed) =
+            run.as_workers_free_up(tree, (root_split, root_bound, root_duals), first);
+        tree = grown;
+        if let Some(closed) = closed {
+            root = closed;
+        }
     } else {
-        tree = run.as_workers_free_up(tree);
+        tree.file_split(root_split(), root_bound, root_duals);
+        tree = run.in_batches(tree);
     }
     let open: Vec<f64> = tree
         .heap
@@ -157,7 +173,7 @@ pub fn solve(
         root.plan = tree.best;
     }
     root.bound = Some(root.bound.map_or(lower, |r| r.max(lower)));
-    root.proven = open.is_empty();
+    root.proven |= open.is_empty();
     root
 }
 
@@ -207,6 +223,34 @@ impl Tree {
         }
     }
 
+    /// Opens the parts of the split `split` of a part whose bound is
+    /// `bound` and duals `duals` (with the routes found choosing it), or
+    /// leaves it open without a candidate.
+    fn file_split(
+        &mut self,
+        split: Option<(Vec<Vec<Segment>>, Vec<Column>)>,
+        bound: f64,
+        duals: Option<Arc<Duals>>,
+    ) {
+        match split {
+            Some((children, found)) => {
+                self.add(found);
+                self.open(children, bound, duals);
+            }
+            None => self.stuck.push(bound),
+        }
+    }
+
+    /// Files the outcome `closed` of the root's gap closing: its plan, if better.
+    fn file_root(&mut self, closed: &CgOutcome) {
+        if let Some((r, c)) = &closed.plan {
+            if c.feasible() && c.objective < self.ub {
+                self.ub = c.objective;
+                self.best = Some((r.clone(), *c));
+            }
+        }
+    }
+
     /// The open part of the least bound that the best plan does not close.
     fn take(&mut self) -> Option<Open> {
         while let Some(open) = self.heap.pop() {
@@ -237,10 +281,7 @@ impl Tree {
         match children {
             // Stopped by the deadline before it converged: open as it is.
             _ if !out.converged && out_of_time => self.heap.push(Open { bound: b, ..open }),
-            Some((children, found)) => {
-                self.add(found);
-                self.open(children, b, out.duals.take().map(Arc::new));
-            }
+            Some(split) => self.file_split(Some(split), b, out.duals.take().map(Arc::new)),
             None => self.stuck.push(b),
         }
     }
@@ -288,19 +329,30 @@ impl Run<'_> {
     /// One worker per thread, each taking the open part of the least bound
     /// as soon as it is free and filing its outcome when it is solved (no
     /// thread waits for another's part; the tree depends on which part
-    /// finishes first, so this is for runs with a deadline only).
-    fn as_workers_free_up(&self, tree: Tree) -> Tree {
+    /// finishes first, so this is for runs with a deadline only). The
+    /// root's split `root` (with its bound and duals) is chosen on this
+    /// thread first; `first`, the root's gap closing and its outcome so
+    /// far, runs on another beside it (the tree stops if it proves the
+    /// root), and its outcome comes back.
+    fn as_workers_free_up(
+        &self,
+        tree: Tree,
+        root: (impl FnOnce() -> Option<RootSplit>, f64, Option<Arc<Duals>>),
+        first: Option<(cg::Tail, CgOutcome)>,
+    ) -> (Tree, Option<CgOutcome>) {
+        // The root's split counts as a part being solved.
         let state = Mutex::new(Shared {
             tree,
-            busy: 0,
-            failed: false,
+            busy: 1,
+            stop: false,
+            closed: None,
         });
         let freed = Condvar::new();
         let lock = || state.lock().unwrap_or_else(PoisonError::into_inner);
         let work = || {
             let mut g = lock();
             loop {
-                if g.failed || g.tree.solved >= self.opts.max_nodes || self.out_of_time() {
+                if g.stop || g.tree.solved >= self.opts.max_nodes || self.out_of_time() {
                     break;
                 }
                 let Some(open) = g.tree.take() else {
@@ -325,17 +377,46 @@ impl Run<'_> {
             // Those waiting for parts may stop too.
             freed.notify_all();
         };
+        let close = |(tail, out): (cg::Tail, CgOutcome)| {
+            let closed = {
+                let _on_panic = Failed(&state, &freed);
+                tail.close(out)
+            };
+            let mut g = lock();
+            g.tree.file_root(&closed);
+            g.stop |= closed.proven;
+            g.closed = Some(closed);
+            freed.notify_all();
+        };
         std::thread::scope(|sc| {
             let work = &work;
-            for _ in 1..self.opts.threads {
+            let mut spare = self.opts.threads.saturating_sub(1);
+            if let Some(first) = first {
+                let close = &close;
+                sc.spawn(move || {
+                    close(first);
+                    work();
+                });
+                spare = spare.saturating_sub(1);
+            }
+            for _ in 0..spare {
                 sc.spawn(work);
+            }
+            let (split, bound, duals) = root;
+            let split = {
+                let _on_panic = Failed(&state, &freed);
+                split()
+            };
+            {
+                let mut g = lock();
+                g.tree.file_split(split, bound, duals);
+                g.busy -= 1;
+                freed.notify_all();
             }
             work();
         });
-        state
-            .into_inner()
-            .unwrap_or_else(PoisonError::into_inner)
-            .tree
+        let shared = state.into_inner().unwrap_or_else(PoisonError::into_inner);
+        (shared.tree, shared.closed)
     }
 
     /// Solves part `open` from the routes of `pool` that fit it and the
@@ -392,21 +473,26 @@ impl Tree {
 }
 
 /// The tree as the workers share it, how many of them are solving a part,
-/// and whether one of them failed (panicked).
+/// whether they stop (one of them panicked, or the root is proven), and
+/// the outcome of the root's gap closing once it is done.
 struct Shared {
     tree: Tree,
     busy: usize,
-    failed: bool,
+    stop: bool,
+    closed: Option<CgOutcome>,
 }
 
-/// Marks the workers' state failed when dropped by a panic, so that the
-/// others stop instead of waiting for the part that never comes.
+/// A split: the parts, and the routes found choosing it.
+type RootSplit = (Vec<Vec<Segment>>, Vec<Column>);
+
+/// Stops the workers when dropped by a panic, so that the others do not
+/// wait for the part that never comes.
 struct Failed<'a>(&'a Mutex<Shared>, &'a Condvar);
 
 impl Drop for Failed<'_> {
     fn drop(&mut self) {
         if std::thread::panicking() {
-            self.0.lock().unwrap_or_else(PoisonError::into_inner).failed = true;
+            self.0.lock().unwrap_or_else(PoisonError::into_inner).stop = true;
             self.1.notify_all();
         }
     }

@@ -82,6 +82,23 @@ pub(crate) fn node(
     opts: &CgOptions,
     cancel: &AtomicBool,
 ) -> CgOutcome {
+    match columns(inst, segs, seed, warm, upper, opts, cancel) {
+        (out, Some(tail)) => tail.close(out),
+        (out, None) => out,
+    }
+}
+
+/// [`node`] up to the end of its column generation: the outcome, and what
+/// closing its gap needs when that is left to do.
+pub(crate) fn columns<'a>(
+    inst: &'a Instance,
+    segs: &'a [Segment],
+    seed: Vec<Column>,
+    warm: &[Stop],
+    upper: Option<f64>,
+    opts: &'a CgOptions,
+    cancel: &'a AtomicBool,
+) -> (CgOutcome, Option<Tail<'a>>) {
     let mut out = CgOutcome::default();
     let mut lay = Layout::new(inst, segs, opts.caps);
     let mut cut_rounds = 0;
@@ -410,7 +427,7 @@ pub(crate) fn node(
                 }
                 out.plan = Some((route, cost));
                 if out.proven {
-                    return out;
+                    return (out, None);
                 }
             }
         }
@@ -419,107 +436,174 @@ pub(crate) fn node(
         if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) && !opts.heuristic_only {
             out.plan = integer_plan(inst, &lay, &cols, left(opts), &[]).map(|p| (p.0, p.1));
         }
-        return out;
+        return (out, None);
     };
     if super::proves(u, l) || opts.enumerate == 0 {
-        return out;
+        return (out, None);
     }
-    // A better plan first (a smaller gap to list): the integer master over
-    // the generated routes.
-    let mut found: Option<(Vec<Stop>, Cost)> = out.plan.take();
-    let t = Instant::now();
-    if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
-        let u = found.as_ref().map_or(u, |f| f.1.objective);
-        if cost.feasible() && cost.objective < u {
-            found = Some((route, cost));
-        }
-    }
-    out.secs[3] += t.elapsed().as_secs_f64();
-    let u = found.as_ref().map_or(u, |f| f.1.objective);
-    if super::proves(u, l) {
-        out.plan = found;
-        out.proven = true;
-        return out;
-    }
-    // Every plan of f below l + gap uses in each segment a route within the
-    // gap: the whole gap when the routes fit, else a quarter of it, and so on.
-    let t = Instant::now();
-    let mut gap = u - l;
-    let mut ceiling = None;
-    for _ in 0..LIST_ATTEMPTS {
-        if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
-            break;
-        }
-        let (mut listed, mut n) = (Vec::new(), 0);
-        let complete = work.iter().enumerate().all(|(s, seg)| {
-            let p = lay.prices(inst, segs, s, &y);
-            let room = opts
-                .enumerate
-                .min(MAX_INTEGER_COLUMNS.saturating_sub(n))
-                .max(1);
-            let thr = mins[s] + gap + tol;
-            let Some(rs) = enumerate::routes(inst, seg, &p, horizons[s], thr, room, opts.deadline)
-            else {
-                return false;
-            };
-            n += rs.len();
-            let built = rs.into_iter().filter_map(|(entry, flex, close)| {
-                column::build(inst, segs, s, entry, &flex, close)
-            });
-            listed.extend(built);
-            true
-        });
-        if complete {
-            out.enumerated = n;
-            for c in listed {
-                push(&mut cols, c);
-            }
-            ceiling = Some(l + gap);
-            break;
-        }
-        gap /= 4.0;
-    }
-    out.secs[2] += t.elapsed().as_secs_f64();
-    out.columns = cols.len();
-    let Some(ceiling) = ceiling else {
-        out.note = Some(format!(
-            "more routes within a sixteenth of the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
-            opts.enumerate
-        ));
-        out.plan = found;
-        return out;
+    let tail = Tail {
+        inst,
+        segs,
+        opts,
+        cancel,
+        lay,
+        cols,
+        seen,
+        work,
+        horizons,
+        duals: Duals { y, mins, bound: l },
+        u,
+        tol,
     };
-    // The integer master over all of them, excluding combinations whose
-    // true value (the evaluator's) is above the master's.
-    let mut nogoods: Vec<Vec<usize>> = Vec::new();
-    for _ in 0..MAX_NOGOODS {
-        if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
-            break;
-        }
-        let t = Instant::now();
-        let plan = integer_plan(inst, &lay, &cols, left(opts), &nogoods);
-        out.secs[3] += t.elapsed().as_secs_f64();
-        let Some((route, cost, z, picked)) = plan else {
-            break;
+    (out, Some(tail))
+}
+
+/// What closing a converged node's gap needs (the integer master over its
+/// routes, then the listing within the gap): see [`Tail::close`].
+pub(crate) struct Tail<'a> {
+    inst: &'a Instance,
+    segs: &'a [Segment],
+    opts: &'a CgOptions,
+    cancel: &'a AtomicBool,
+    lay: Layout,
+    cols: Vec<Column>,
+    seen: HashSet<column::Key>,
+    work: Vec<Segment>,
+    horizons: Vec<Secs>,
+    /// The best round's duals, least reduced costs and bound.
+    duals: Duals,
+    /// The upper bound the node was solved with.
+    u: f64,
+    tol: f64,
+}
+
+impl Tail<'_> {
+    /// The node's outcome `out` with its gap closed as far as the time
+    /// allows: a better plan from the integer master, then every route
+    /// within the gap listed and the integer master over all of them.
+    pub fn close(self, mut out: CgOutcome) -> CgOutcome {
+        let Tail {
+            inst,
+            segs,
+            opts,
+            cancel,
+            lay,
+            mut cols,
+            mut seen,
+            work,
+            horizons,
+            duals: Duals { y, mins, bound: l },
+            u,
+            tol,
+        } = self;
+        let left = |opts: &CgOptions| {
+            opts.deadline.map_or(1e9, |d| {
+                d.saturating_duration_since(Instant::now()).as_secs_f64()
+            })
         };
-        let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
-        if cost.feasible() && cost.objective < best_f {
-            found = Some((route, cost));
+        let mut push = |cols: &mut Vec<Column>, c: Column| {
+            if seen.insert(c.key()) {
+                cols.push(c);
+            }
+        };
+        // A better plan first (a smaller gap to list): the integer master over
+        // the generated routes.
+        let mut found: Option<(Vec<Stop>, Cost)> = out.plan.take();
+        let t = Instant::now();
+        if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
+            let u = found.as_ref().map_or(u, |f| f.1.objective);
+            if cost.feasible() && cost.objective < u {
+                found = Some((route, cost));
+            }
         }
-        let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
-        // Plans of f below the ceiling are all in the master (z bounds them);
-        // excluded combinations were evaluated (best_f bounds them).
-        let b = z.min(best_f).min(ceiling);
-        out.bound = Some(out.bound.map_or(b, |o| o.max(b - 1e-9 * b.abs().max(1.0))));
-        if super::proves(best_f, z.min(ceiling)) {
-            out.bound = Some(best_f.min(z.min(ceiling).max(out.bound.unwrap_or(z))));
+        out.secs[3] += t.elapsed().as_secs_f64();
+        let u = found.as_ref().map_or(u, |f| f.1.objective);
+        if super::proves(u, l) {
+            out.plan = found;
             out.proven = true;
-            break;
+            return out;
         }
-        nogoods.push(picked);
+        // Every plan of f below l + gap uses in each segment a route within the
+        // gap: the whole gap when the routes fit, else a quarter of it, and so on.
+        let t = Instant::now();
+        let mut gap = u - l;
+        let mut ceiling = None;
+        for _ in 0..LIST_ATTEMPTS {
+            if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
+                break;
+            }
+            let (mut listed, mut n) = (Vec::new(), 0);
+            let complete = work.iter().enumerate().all(|(s, seg)| {
+                let p = lay.prices(inst, segs, s, &y);
+                let room = opts
+                    .enumerate
+                    .min(MAX_INTEGER_COLUMNS.saturating_sub(n))
+                    .max(1);
+                let thr = mins[s] + gap + tol;
+                let Some(rs) =
+                    enumerate::routes(inst, seg, &p, horizons[s], thr, room, opts.deadline)
+                else {
+                    return false;
+                };
+                n += rs.len();
+                let built = rs.into_iter().filter_map(|(entry, flex, close)| {
+                    column::build(inst, segs, s, entry, &flex, close)
+                });
+                listed.extend(built);
+                true
+            });
+            if complete {
+                out.enumerated = n;
+                for c in listed {
+                    push(&mut cols, c);
+                }
+                ceiling = Some(l + gap);
+                break;
+            }
+            gap /= 4.0;
+        }
+        out.secs[2] += t.elapsed().as_secs_f64();
+        out.columns = cols.len();
+        let Some(ceiling) = ceiling else {
+            out.note = Some(format!(
+                "more routes within a sixteenth of the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
+                opts.enumerate
+            ));
+            out.plan = found;
+            return out;
+        };
+        // The integer master over all of them, excluding combinations whose
+        // true value (the evaluator's) is above the master's.
+        let mut nogoods: Vec<Vec<usize>> = Vec::new();
+        for _ in 0..MAX_NOGOODS {
+            if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
+                break;
+            }
+            let t = Instant::now();
+            let plan = integer_plan(inst, &lay, &cols, left(opts), &nogoods);
+            out.secs[3] += t.elapsed().as_secs_f64();
+            let Some((route, cost, z, picked)) = plan else {
+                break;
+            };
+            let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
+            if cost.feasible() && cost.objective < best_f {
+                found = Some((route, cost));
+            }
+            let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
+            // Plans of f below the ceiling are all in the master (z bounds them);
+            // excluded combinations were evaluated (best_f bounds them).
+            let b = z.min(best_f).min(ceiling);
+            out.bound = Some(out.bound.map_or(b, |o| o.max(b - 1e-9 * b.abs().max(1.0))));
+            if super::proves(best_f, z.min(ceiling)) {
+                out.bound = Some(best_f.min(z.min(ceiling).max(out.bound.unwrap_or(z))));
+                out.proven = true;
+                break;
+            }
+            nogoods.push(picked);
+        }
+        out.plan = found;
+        out
     }
-    out.plan = found;
-    out
 }
 
 /// One segment's pricing in a round: the last call's outcome, the minimum
