@@ -115,7 +115,7 @@ pub fn solve(
         } else {
             Hot::All
         },
-        deadline: opts.tree_deadline.or(opts.deadline),
+        deadline,
         ..*opts
     };
     let mut tree = Tree {
