@@ -599,6 +599,12 @@ impl Tail<'_> {
                 out.proven = true;
                 break;
             }
+            // No plan of the master is better than the best one (within
+            // the proof's tolerance) and the ceiling caps the bound:
+            // another solve can find nothing.
+            if super::proves(best_f, z) {
+                break;
+            }
             nogoods.push(picked);
         }
         out.plan = found;
