@@ -74,15 +74,13 @@ pub fn solve(
     // With a deadline and threads to spare, the root's gap is closed (its
     // integer master and listing) beside the tree; else first, as a node's.
     let beside = opts.threads > 1 && opts.max_nodes > 0 && deadline.is_some();
-    if !beside {
-        if let Some(t) = tail.take() {
-            root = t.close(root);
-        }
-    }
     let close = |root: CgOutcome, tail: Option<cg::Tail>| match tail {
         Some(t) => t.close(root),
         None => root,
     };
+    if !beside {
+        root = close(root, tail.take());
+    }
     if opts.max_nodes == 0 {
         return root;
     }
@@ -241,13 +239,11 @@ impl Tree {
         }
     }
 
-    /// Files the outcome `closed` of the root's gap closing: its plan, if better.
-    fn file_root(&mut self, closed: &CgOutcome) {
-        if let Some((r, c)) = &closed.plan {
-            if c.feasible() && c.objective < self.ub {
-                self.ub = c.objective;
-                self.best = Some((r.clone(), *c));
-            }
+    /// Takes plan `(r, c)` as the best one if it is feasible and better.
+    fn offer(&mut self, (r, c): (Vec<Stop>, Cost)) {
+        if c.feasible() && c.objective < self.ub {
+            self.ub = c.objective;
+            self.best = Some((r, c));
         }
     }
 
@@ -267,11 +263,8 @@ impl Tree {
     /// split, or left open without a candidate.
     fn file(&mut self, open: Open, (mut out, children): Solved, out_of_time: bool) {
         self.labels += out.labels;
-        if let Some((r, c)) = out.plan.take() {
-            if c.feasible() && c.objective < self.ub {
-                self.ub = c.objective;
-                self.best = Some((r, c));
-            }
+        if let Some(plan) = out.plan.take() {
+            self.offer(plan);
         }
         let b = node_bound(&out).map_or(open.bound, |b| b.max(open.bound));
         if out.proven || out.infeasible || super::proves(self.ub, b) {
@@ -383,7 +376,9 @@ impl Run<'_> {
                 tail.close(out)
             };
             let mut g = lock();
-            g.tree.file_root(&closed);
+            if let Some(plan) = closed.plan.clone() {
+                g.tree.offer(plan);
+            }
             g.stop |= closed.proven;
             g.closed = Some(closed);
             freed.notify_all();

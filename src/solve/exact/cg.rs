@@ -107,14 +107,7 @@ pub(crate) fn columns<'a>(
     let (horizons, capped) = horizons(inst, segs, upper);
     let mut cols: Vec<Column> = Vec::new();
     let mut seen: HashSet<column::Key> = HashSet::new();
-    let mut push = |cols: &mut Vec<Column>, c: Column| {
-        if seen.insert(c.key()) {
-            cols.push(c);
-            true
-        } else {
-            false
-        }
-    };
+    let mut push = |cols: &mut Vec<Column>, c: Column| add_new(cols, &mut seen, c);
     // The master's value of the warm plan alone (at the root: no seed).
     if let Some(split) = column::split(inst, segs, warm) {
         if seed.is_empty() && split.iter().all(|c| column::fits(&segs[c.seg], c)) {
@@ -129,11 +122,6 @@ pub(crate) fn columns<'a>(
     for c in seed {
         push(&mut cols, c);
     }
-    let left = |opts: &CgOptions| {
-        opts.deadline.map_or(1e9, |d| {
-            d.saturating_duration_since(Instant::now()).as_secs_f64()
-        })
-    };
     // The segments as priced: nodes no plan better than `upper` uses dropped.
     let mut work = segs.to_vec();
     let mut eliminated = false;
@@ -432,13 +420,13 @@ pub(crate) fn columns<'a>(
             }
         }
     }
-    let (Some(u), Some(Duals { y, mins, bound: l }), true) = (upper, last, out.converged) else {
+    let (Some(u), Some(duals), true) = (upper, last, out.converged) else {
         if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) && !opts.heuristic_only {
             out.plan = integer_plan(inst, &lay, &cols, left(opts), &[]).map(|p| (p.0, p.1));
         }
         return (out, None);
     };
-    if super::proves(u, l) || opts.enumerate == 0 {
+    if super::proves(u, duals.bound) || opts.enumerate == 0 {
         return (out, None);
     }
     let tail = Tail {
@@ -451,11 +439,27 @@ pub(crate) fn columns<'a>(
         seen,
         work,
         horizons,
-        duals: Duals { y, mins, bound: l },
+        duals,
         u,
         tol,
     };
     (out, Some(tail))
+}
+
+/// Seconds left before `opts.deadline` (a large number without one).
+fn left(opts: &CgOptions) -> f64 {
+    opts.deadline.map_or(1e9, |d| {
+        d.saturating_duration_since(Instant::now()).as_secs_f64()
+    })
+}
+
+/// Adds route `c` to `cols` unless its key is in `seen`; whether it was new.
+fn add_new(cols: &mut Vec<Column>, seen: &mut HashSet<column::Key>, c: Column) -> bool {
+    let new = seen.insert(c.key());
+    if new {
+        cols.push(c);
+    }
+    new
 }
 
 /// What closing a converged node's gap needs (the integer master over its
@@ -496,16 +500,7 @@ impl Tail<'_> {
             u,
             tol,
         } = self;
-        let left = |opts: &CgOptions| {
-            opts.deadline.map_or(1e9, |d| {
-                d.saturating_duration_since(Instant::now()).as_secs_f64()
-            })
-        };
-        let mut push = |cols: &mut Vec<Column>, c: Column| {
-            if seen.insert(c.key()) {
-                cols.push(c);
-            }
-        };
+        let mut push = |cols: &mut Vec<Column>, c: Column| add_new(cols, &mut seen, c);
         // A better plan first (a smaller gap to list): the integer master over
         // the generated routes.
         let mut found: Option<(Vec<Stop>, Cost)> = out.plan.take();
