@@ -475,6 +475,61 @@ mod tests {
     use crate::bench::generate::{GenParams, generate};
     use crate::solve::{bfd, exact::cg, exact::segments, prepare};
 
+    /// Pricing's reduced cost of every route it returns is the master's
+    /// reduced cost of the route's column, charging stops included: what
+    /// pricing adds up stop by stop is what the master's rows see.
+    #[test]
+    fn pricing_finds_the_reduced_costs_of_the_masters_columns() {
+        use crate::instance::NEVER_AFTER;
+        use crate::solve::exact::column;
+        use crate::solve::exact::pricing::{neighbourhoods, price};
+        let (mut routes, mut charging) = (0, 0);
+        for seed in 0..6u64 {
+            let inst = prepare(&generate(&GenParams::new(14, 0, 820 + seed))).expect("compiles");
+            let segs = segments::segments(&inst);
+            let opts = cg::CgOptions {
+                enumerate: 0,
+                max_rounds: 3,
+                ..cg::CgOptions::default()
+            };
+            let warm = bfd::bfd_route(&inst);
+            let out = cg::root(&inst, &warm, None, &opts, &AtomicBool::new(false));
+            let lay = Layout::new(&inst, &segs, true);
+            let lp = solve(&inst, &lay, &out.pool, false, 10.0, &[]).expect("the LP solves");
+            let ng = neighbourhoods(&inst, 128);
+            for (s, seg) in segs.iter().enumerate() {
+                let p = lay.prices(&inst, &segs, s, &lp.duals);
+                let priced = price(
+                    &inst,
+                    seg,
+                    &p,
+                    &ng,
+                    NEVER_AFTER,
+                    40,
+                    200_000,
+                    None,
+                    false,
+                    None,
+                );
+                for (rc, entry, flex, close) in priced.routes {
+                    let col = column::build(&inst, &segs, s, entry, &flex, close)
+                        .expect("a priced route is a column");
+                    let master = lay.reduced(&inst, &col, &lp.duals);
+                    assert!(
+                        (rc - master).abs() <= 1e-9 * master.abs().max(1.0),
+                        "seed {seed} segment {s}: pricing {rc}, master {master}"
+                    );
+                    routes += 1;
+                    charging += usize::from(col.stops.iter().any(|st| st.charge));
+                }
+            }
+        }
+        assert!(
+            routes >= 100 && charging >= 10,
+            "{routes} routes, {charging} charging"
+        );
+    }
+
     /// The hot-started LP with routes at 0 has the value of the LP built
     /// afresh without them, and is the same LP again afterwards.
     #[test]
