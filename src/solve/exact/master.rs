@@ -473,7 +473,24 @@ mod tests {
 
     use super::*;
     use crate::bench::generate::{GenParams, generate};
+    use crate::instance::Instance;
     use crate::solve::{bfd, exact::cg, exact::segments, prepare};
+
+    /// The generated 14-event trip of `seed`, its segments and the routes
+    /// of its root column generation from the BFD plan (`max_rounds`
+    /// rounds at most, no listing).
+    fn root_pool(seed: u64, max_rounds: usize) -> (Instance, Vec<Segment>, Vec<Column>) {
+        let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
+        let segs = segments::segments(&inst);
+        let opts = cg::CgOptions {
+            enumerate: 0,
+            max_rounds,
+            ..cg::CgOptions::default()
+        };
+        let warm = bfd::bfd_route(&inst);
+        let out = cg::root(&inst, &warm, None, &opts, &AtomicBool::new(false));
+        (inst, segs, out.pool)
+    }
 
     /// Pricing's reduced cost of every route it returns is the master's
     /// reduced cost of the route's column, charging stops included: what
@@ -485,17 +502,9 @@ mod tests {
         use crate::solve::exact::pricing::{neighbourhoods, price};
         let (mut routes, mut charging) = (0, 0);
         for seed in 0..6u64 {
-            let inst = prepare(&generate(&GenParams::new(14, 0, 820 + seed))).expect("compiles");
-            let segs = segments::segments(&inst);
-            let opts = cg::CgOptions {
-                enumerate: 0,
-                max_rounds: 3,
-                ..cg::CgOptions::default()
-            };
-            let warm = bfd::bfd_route(&inst);
-            let out = cg::root(&inst, &warm, None, &opts, &AtomicBool::new(false));
+            let (inst, segs, pool) = root_pool(820 + seed, 3);
             let lay = Layout::new(&inst, &segs, true);
-            let lp = solve(&inst, &lay, &out.pool, false, 10.0, &[]).expect("the LP solves");
+            let lp = solve(&inst, &lay, &pool, false, 10.0, &[]).expect("the LP solves");
             let ng = neighbourhoods(&inst, 128);
             for (s, seg) in segs.iter().enumerate() {
                 let p = lay.prices(&inst, &segs, s, &lp.duals);
@@ -536,20 +545,8 @@ mod tests {
     fn the_hot_started_lp_without_some_routes_is_the_lp_without_them() {
         let mut compared = 0;
         for seed in 0..4u64 {
-            let inst = prepare(&generate(&GenParams::new(14, 0, 800 + seed))).expect("compiles");
-            let segs = segments::segments(&inst);
-            let opts = cg::CgOptions {
-                enumerate: 0,
-                ..cg::CgOptions::default()
-            };
-            let out = cg::root(
-                &inst,
-                &bfd::bfd_route(&inst),
-                None,
-                &opts,
-                &AtomicBool::new(false),
-            );
-            let cols = out.pool;
+            let max_rounds = cg::CgOptions::default().max_rounds;
+            let (inst, segs, cols) = root_pool(800 + seed, max_rounds);
             let lay = Layout::new(&inst, &segs, true);
             let mut lp = Lp::default();
             let all = lp.solve(&inst, &lay, &cols, 10.0).expect("the LP solves");
