@@ -739,12 +739,87 @@ fn children(segs: &[Segment], kind: usize, a: usize, b: usize, c: usize) -> Vec<
 
 /// The segments without the nodes that a node's reduced-cost elimination
 /// dropped (no plan of it better than the upper bound visits them; the
-/// upper bound only falls, so this holds for its parts too).
+/// upper bound only falls, so this holds for its parts too), each priced
+/// from where the node's pricing ended up starting.
 fn narrowed(mut segs: Vec<Segment>, out: &CgOutcome) -> Vec<Segment> {
     if let Some(allowed) = &out.allowed {
         for (seg, keep) in segs.iter_mut().zip(allowed) {
             seg.nodes.retain(|n| keep.contains(n));
         }
     }
+    for (seg, &start) in segs.iter_mut().zip(&out.starts) {
+        seg.start = start;
+    }
     segs
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::AtomicBool;
+
+    use super::*;
+    use crate::bench::generate::{GenParams, generate};
+    use crate::solve::exact::segments::Start;
+    use crate::solve::{bfd, prepare};
+
+    /// With a label limit that stops elementary pricing, the segments
+    /// priced by the smaller ng-routes instead start their parts there; the
+    /// tree's bound still holds and, where it closes, its plan is the one
+    /// the default tree proves optimal.
+    #[test]
+    fn parts_priced_by_ng_routes_where_elementary_pricing_stopped_still_bound_the_optimum() {
+        let (mut relaxed, mut closed) = (0, 0);
+        // Trips where the limit stops elementary pricing on some segment and
+        // the tree closes within 60 parts.
+        for seed in 742..745u64 {
+            let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
+            let warm = bfd::bfd_route(&inst);
+            let cancel = AtomicBool::new(false);
+            let tree = |max_labels: usize| {
+                let opts = CgOptions {
+                    enumerate: 0,
+                    max_nodes: 60,
+                    max_labels,
+                    ..CgOptions::default()
+                };
+                solve(&inst, &warm, None, &opts, &cancel)
+            };
+            let full = tree(CgOptions::default().max_labels);
+            let Some(f) = full
+                .plan
+                .as_ref()
+                .filter(|_| full.proven)
+                .map(|p| p.1.objective)
+            else {
+                continue;
+            };
+            let small = tree(LIMIT);
+            relaxed += small
+                .starts
+                .iter()
+                .filter(|&&s| s == Start::Relaxed)
+                .count();
+            let b = small.bound.unwrap_or(f64::NEG_INFINITY);
+            assert!(
+                b <= f + 1e-9,
+                "seed {seed}: bound {b} above the optimum {f}"
+            );
+            if small.proven {
+                let got = small.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
+                assert!(
+                    (got - f).abs() <= 1e-6 * f.abs().max(1e-3),
+                    "seed {seed}: {got} vs {f}"
+                );
+                closed += 1;
+            }
+            eprintln!(
+                "seed {seed}: f {f:.6} bound {b:.6} starts {:?} tree {:?}",
+                small.starts, small.tree
+            );
+        }
+        assert!(relaxed > 0, "no segment was priced by the ng-routes");
+        assert!(closed > 0, "no tree closed with the small limit");
+    }
+
+    const LIMIT: usize = 400;
 }

@@ -13,7 +13,7 @@ use super::master::{self, Layout};
 use super::options::Duals;
 pub use super::options::{CgOptions, CgOutcome, Hot};
 use super::pricing::{self, neighbourhoods};
-use super::segments::{self, Segment};
+use super::segments::{self, Segment, Start};
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::{Instance, NEVER_AFTER, Secs};
 
@@ -134,9 +134,17 @@ pub(crate) fn columns<'a>(
     let mut heuristic = true;
     // Per segment, the events elementary pricing keeps in its memory once
     // the whole memory took too many labels (`None`: the whole memory).
-    let mut theta: Vec<Option<u128>> = vec![None; segs.len()];
+    let mut theta: Vec<Option<u128>> = segs
+        .iter()
+        .map(|s| (s.start != Start::Whole).then_some(0))
+        .collect();
     // Per segment, the labels of its last exact pricing call.
     let mut effort = vec![0usize; segs.len()];
+    // Per segment, its elementary pricing stopped at the label limit and
+    // the smaller ng-routes priced it within the limit: it is priced by
+    // those only while they stay within it (trying elementary pricing again
+    // took the whole limit each round, and mostly stopped again).
+    let mut relax_only: Vec<bool> = segs.iter().map(|s| s.start == Start::Relaxed).collect();
     let mut master_lp = master::Lp::default();
     for _ in 0..opts.max_rounds {
         if cancel.load(Ordering::Relaxed) || left(opts) <= 0.0 {
@@ -174,7 +182,7 @@ pub(crate) fn columns<'a>(
         }
         // Segments are priced side by side, `opts.threads` at a time; each
         // group decides heuristic or exact from the columns found before it.
-        let prices_of = |s: usize, heuristic: bool, mut theta: Option<u128>| {
+        let prices_of = |s: usize, heuristic: bool, mut theta: Option<u128>, relax_only: bool| {
             let p = lay.prices(inst, segs, s, &lp.duals);
             let labels = if heuristic {
                 opts.heuristic_labels
@@ -212,26 +220,30 @@ pub(crate) fn columns<'a>(
             // state-space relaxation (the memory holds only the events found
             // repeated so far: fewer labels on long segments, more on short).
             let elementary = !heuristic && opts.dssr && opts.ng >= 128;
-            let (mut priced, relaxed) = if elementary && theta.is_none() && opts.full_first {
-                let first = run(&ng, labels / FULL_MEMORY_SHARE);
-                if first.exact {
-                    (first, None)
+            let (mut priced, relaxed) =
+                if let (false, true, Some(small)) = (heuristic, relax_only, &ng_small) {
+                    (run(small, labels), None)
+                } else if elementary && theta.is_none() && opts.full_first {
+                    let first = run(&ng, labels / FULL_MEMORY_SHARE);
+                    if first.exact {
+                        (first, None)
+                    } else {
+                        spent += first.labels;
+                        theta = Some(0);
+                        let (mut priced, relaxed) =
+                            dssr(&run, &mut theta, inst.n(), lp.duals[s], labels);
+                        priced.routes.extend(first.routes);
+                        (priced, relaxed)
+                    }
+                } else if elementary {
+                    dssr(&run, &mut theta, inst.n(), lp.duals[s], labels)
                 } else {
-                    spent += first.labels;
-                    theta = Some(0);
-                    let (mut priced, relaxed) =
-                        dssr(&run, &mut theta, inst.n(), lp.duals[s], labels);
-                    priced.routes.extend(first.routes);
-                    (priced, relaxed)
-                }
-            } else if elementary {
-                dssr(&run, &mut theta, inst.n(), lp.duals[s], labels)
-            } else {
-                (run(&ng, labels), None)
-            };
+                    (run(&ng, labels), None)
+                };
             // Elementary pricing stopped: the ng-route relaxation, weaker
             // but often within the limit, still gives this segment's bound.
-            if let (false, false, Some(small)) = (heuristic, priced.exact, &ng_small) {
+            let fall_back = !heuristic && !relax_only && !priced.exact && ng_small.is_some();
+            if let (true, Some(small)) = (fall_back, &ng_small) {
                 spent += priced.labels;
                 let first = std::mem::take(&mut priced.routes);
                 priced = run(small, labels);
@@ -241,12 +253,16 @@ pub(crate) fn columns<'a>(
                     priced.min = priced.min.max(m);
                 }
             }
+            // The ng-routes price this segment from now on while they stay
+            // within the limit.
+            let relax_next = !heuristic && (relax_only || fall_back) && priced.exact;
             Round {
                 priced,
                 relaxed,
                 comp,
                 spent,
                 theta,
+                relax_next,
             }
         };
         for group in order.chunks(opts.threads.max(1)) {
@@ -257,7 +273,8 @@ pub(crate) fn columns<'a>(
                     (s, h, theta[s])
                 })
                 .collect();
-            let results = super::side_by_side(&jobs, |&(s, h, th)| prices_of(s, h, th));
+            let results =
+                super::side_by_side(&jobs, |&(s, h, th)| prices_of(s, h, th, relax_only[s]));
             for (&(s, heuristic, _), r) in jobs.iter().zip(results) {
                 let Round {
                     priced,
@@ -265,9 +282,13 @@ pub(crate) fn columns<'a>(
                     comp,
                     spent,
                     theta: th,
+                    relax_next,
                 } = r;
                 deferred |= heuristic;
                 theta[s] = th;
+                if !heuristic {
+                    relax_only[s] = relax_next;
+                }
                 out.labels += spent;
                 if !priced.exact {
                     floor[s] = relaxed;
@@ -335,6 +356,13 @@ pub(crate) fn columns<'a>(
             out.infeasible = true;
             break;
         }
+        // A bound that reaches `upper` proves it: no plan of these
+        // segments is better, so converging would find nothing more.
+        if bounded && upper.is_some_and(|u| super::proves(u, l)) {
+            best = Some(best.map_or(l, |b| b.max(l)));
+            out.proven = true;
+            break;
+        }
         if bounded && l.is_finite() && best.is_none_or(|b| l > b) {
             best = Some(l);
             // Nodes no plan better than u can use in a segment are dropped.
@@ -390,6 +418,15 @@ pub(crate) fn columns<'a>(
         }
     }
     out.columns = cols.len();
+    out.starts = theta
+        .iter()
+        .zip(&relax_only)
+        .map(|(th, &relaxed)| match (relaxed, th) {
+            (true, _) => Start::Relaxed,
+            (false, Some(_)) => Start::Decremental,
+            (false, None) => Start::Whole,
+        })
+        .collect();
     out.pool.clone_from(&cols);
     out.lagrangian = best;
     out.duals.clone_from(&last);
@@ -421,7 +458,11 @@ pub(crate) fn columns<'a>(
         }
     }
     let (Some(u), Some(duals), true) = (upper, last, out.converged) else {
-        if left(opts) > 0.0 && !cancel.load(Ordering::Relaxed) && !opts.heuristic_only {
+        if left(opts) > 0.0
+            && !cancel.load(Ordering::Relaxed)
+            && !opts.heuristic_only
+            && !out.proven
+        {
             out.plan = integer_plan(inst, &lay, &cols, left(opts), &[]).map(|p| (p.0, p.1));
         }
         return (out, None);
@@ -617,6 +658,9 @@ struct Round {
     comp: Option<enumerate::Completion>,
     spent: usize,
     theta: Option<u128>,
+    /// The smaller ng-routes priced the segment within the limit, after
+    /// elementary pricing stopped there (or instead of it).
+    relax_next: bool,
 }
 
 /// Elementary pricing by decremental state-space relaxation (Righini and

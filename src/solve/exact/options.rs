@@ -148,6 +148,9 @@ pub struct CgOutcome {
     pub(crate) x: Vec<f64>,
     /// The duals of the round that gave `lagrangian`, with what they price.
     pub(crate) duals: Option<Duals>,
+    /// Per segment, how its exact pricing ended up starting (its parts
+    /// start there).
+    pub(crate) starts: Vec<super::segments::Start>,
 }
 
 /// Duals of the master `y` with each segment's least reduced cost under

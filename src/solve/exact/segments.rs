@@ -37,6 +37,23 @@ pub(crate) struct Segment {
     pub must_charge: u128,
     /// The closer's stop must (`Some(true)`) or may not charge (branching).
     pub closer_charge: Option<bool>,
+    /// How exact pricing starts here: as learnt in the part this one was
+    /// split from (any start gives a valid bound).
+    pub start: Start,
+}
+
+/// How a segment's exact pricing starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) enum Start {
+    /// Elementary, with the whole memory first.
+    #[default]
+    Whole,
+    /// Elementary by decremental state-space relaxation from an empty
+    /// memory (the whole memory took too many labels).
+    Decremental,
+    /// The smaller ng-routes only (elementary pricing stopped at the label
+    /// limit).
+    Relaxed,
 }
 
 impl Segment {
@@ -164,6 +181,7 @@ pub(crate) fn segments(inst: &Instance) -> Vec<Segment> {
             no_charge: 0,
             must_charge: 0,
             closer_charge: None,
+            start: Start::Whole,
         });
         if let Some(ev) = closer {
             if inst.windows[ev].kind == Kind::Separator {
