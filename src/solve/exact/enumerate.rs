@@ -4,7 +4,8 @@
 //! most `min_s + (U − L)`, since f ≥ L + Σ_s (rc_s − min_s). All such
 //! elementary routes are listed by a depth-first search pruned by a
 //! completion bound: a backward pass over (node, time bucket) without
-//! elementarity, from the bucket's start (leaving earlier is never worse),
+//! elementarity but without 2-cycles (no event again after one stop), from
+//! the bucket's start (leaving earlier is never worse),
 //! with buckets shorter than every stay so that each step moves forward.
 //! The relaxations value a route's cap (column.rs) at `k_max`, the most it
 //! can be: its reward (≤ 0) is then no smaller than the route's own, so
@@ -266,28 +267,54 @@ fn grid(cx: &Ctx) -> Option<(Secs, Secs, usize)> {
 }
 
 /// `comp[j][b]`: the least completion cost (closer included) leaving node
-/// j at the start of bucket b, without elementarity: a lower bound for every
-/// departure in that bucket (leaving earlier is never worse).
+/// j at the start of bucket b, over completions that never come back to an
+/// event after one stop (no e–x–e: 2-cycle elimination, Houck et al.): a
+/// lower bound for every elementary completion departing in that bucket
+/// (leaving earlier is never worse). Per (node, bucket) it keeps the least
+/// completion, the event it visits first, and the least whose first event
+/// differs, which is what a predecessor of that event may use.
 fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Completion {
+    /// The first "event" of a completion that closes at once.
+    const CLOSE: usize = usize::MAX;
     let seg = cx.seg;
     let n = seg.nodes.len();
     let mut comp = vec![vec![f64::INFINITY; nb + 1]; n];
+    let mut first = vec![vec![CLOSE; nb + 1]; n];
+    let mut other = vec![vec![f64::INFINITY; nb + 1]; n];
     for b in (0..nb).rev() {
         let t = t0 + b as Secs * bucket;
         for j in 0..n {
-            let loc = seg.nodes[j].1;
-            let mut best = f64::INFINITY;
-            cx.close(loc, t, None, |rc, _| best = best.min(rc));
+            let (ej, loc) = seg.nodes[j];
+            // The least, its first event, and the least with another one.
+            let mut top = (f64::INFINITY, CLOSE, f64::INFINITY);
+            let mut offer = |v: f64, ev: usize| {
+                let (best, by, second) = &mut top;
+                if v < *best {
+                    if ev != *by {
+                        *second = *best;
+                    }
+                    (*best, *by) = (v, ev);
+                } else if ev != *by && v < *second {
+                    *second = v;
+                }
+            };
+            cx.close(loc, t, None, |rc, _| offer(rc, CLOSE));
             for k in 0..n {
-                if seg.nodes[k].0 == seg.nodes[j].0 {
+                let ek = seg.nodes[k].0;
+                if ek == ej {
                     continue;
                 }
                 cx.visits(loc, t, k, |g, c| {
-                    let gb = ((g - t0) / bucket).max(b as Secs + 1) as usize;
-                    best = best.min(c + comp[k][gb.min(nb)]);
+                    let gb = (((g - t0) / bucket).max(b as Secs + 1) as usize).min(nb);
+                    let after = if first[k][gb] == ej {
+                        other[k][gb]
+                    } else {
+                        comp[k][gb]
+                    };
+                    offer(c + after, ek);
                 });
             }
-            comp[j][b] = best;
+            (comp[j][b], first[j][b], other[j][b]) = top;
         }
     }
     Completion {
@@ -448,4 +475,98 @@ fn dfs(
         }
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::generate::{GenParams, generate};
+    use crate::instance::NEVER_AFTER;
+    use crate::solve::exact::segments;
+    use crate::solve::prepare;
+
+    /// The least elementary completion leaving node `j` at `t`, having
+    /// visited the events of `seen`, by trying them all.
+    fn least(cx: &Ctx, j: usize, t: Secs, seen: u128) -> f64 {
+        let loc = cx.seg.nodes[j].1;
+        let mut best = f64::INFINITY;
+        cx.close(loc, t, None, |rc, _| best = best.min(rc));
+        for k in 0..cx.seg.nodes.len() {
+            let ek = cx.seg.nodes[k].0;
+            if seen >> ek & 1 == 1 {
+                continue;
+            }
+            cx.visits(loc, t, k, |g, c| {
+                best = best.min(c + least(cx, k, g, seen | 1 << ek));
+            });
+        }
+        best
+    }
+
+    /// With every visit paid for (so that coming back would pay again),
+    /// the completion bound never exceeds the least elementary completion,
+    /// and somewhere it is above the bound that allows 2-cycles.
+    #[test]
+    fn the_completion_bound_is_below_every_elementary_completion() {
+        let (mut checked, mut raised) = (0, 0);
+        for seed in 0..8u64 {
+            let inst = prepare(&generate(&GenParams::new(8, 0, 760 + seed))).expect("compiles");
+            for seg in segments::segments(&inst) {
+                if seg.nodes.is_empty() || seg.nodes.len() > 9 {
+                    continue;
+                }
+                let p = Prices {
+                    per_km: 0.002,
+                    per_visit: (0..inst.n())
+                        .map(|e| -0.05 - 0.01 * (e % 5) as f64)
+                        .collect(),
+                    ..Prices::default()
+                };
+                let cx = Ctx::new(&inst, &seg, &p, NEVER_AFTER, None);
+                let Some((t0, bucket, nb)) = grid(&cx) else {
+                    continue;
+                };
+                let comp = completion(&cx, (t0, bucket, nb));
+                for (j, &(ej, _)) in seg.nodes.iter().enumerate() {
+                    for b in (0..nb).step_by(7) {
+                        let t = t0 + b as Secs * bucket;
+                        let exact = least(&cx, j, t, 1 << ej);
+                        let bound = comp.after(j, t);
+                        assert!(
+                            bound <= exact + 1e-9,
+                            "seed {seed} node {j} bucket {b}: bound {bound} above {exact}"
+                        );
+                        checked += 1;
+                    }
+                }
+                // The same pass with 2-cycles allowed.
+                let mut loose = vec![vec![f64::INFINITY; nb + 1]; seg.nodes.len()];
+                for b in (0..nb).rev() {
+                    let t = t0 + b as Secs * bucket;
+                    for (j, &(ej, loc)) in seg.nodes.iter().enumerate() {
+                        let mut best = f64::INFINITY;
+                        cx.close(loc, t, None, |rc, _| best = best.min(rc));
+                        for (k, &(ek, _)) in seg.nodes.iter().enumerate() {
+                            if ek != ej {
+                                cx.visits(loc, t, k, |g, c| {
+                                    let gb =
+                                        (((g - t0) / bucket).max(b as Secs + 1) as usize).min(nb);
+                                    best = best.min(c + loose[k][gb]);
+                                });
+                            }
+                        }
+                        loose[j][b] = best;
+                    }
+                }
+                for (j, row) in comp.comp.iter().enumerate() {
+                    for (b, &v) in row.iter().enumerate().take(nb) {
+                        assert!(v >= loose[j][b] - 1e-9, "seed {seed}: tighter than allowed");
+                        raised += usize::from(v > loose[j][b] + 1e-9);
+                    }
+                }
+            }
+        }
+        assert!(checked >= 100, "{checked} checked");
+        assert!(raised > 0, "the 2-cycles never mattered");
+    }
 }
