@@ -357,15 +357,18 @@ pub(crate) fn node_bounds(
     let n = seg.nodes.len();
     // fwd[j][b]: the least cost of a partial route leaving node j in bucket b.
     let mut fwd = vec![vec![f64::INFINITY; nb + 1]; n];
-    let mut direct = f64::INFINITY;
+    // The least route: closing at once, or a first stop and the least
+    // completion from there (every route does one or the other).
+    let mut least = f64::INFINITY;
     let mut arcs = vec![f64::INFINITY; n * n];
     for (k, x) in seg.entries.iter().enumerate() {
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
-        cx.close(x.loc, x.depart, None, |rc, _| direct = direct.min(c0 + rc));
+        cx.close(x.loc, x.depart, None, |rc, _| least = least.min(c0 + rc));
         for j in 0..n {
             cx.visits(x.loc, x.depart, j, |g, c| {
                 let b = at(g);
                 fwd[j][b] = fwd[j][b].min(c0 + c);
+                least = least.min(c0 + c + comp[j][b]);
             });
         }
     }
@@ -397,7 +400,6 @@ pub(crate) fn node_bounds(
                 .fold(f64::INFINITY, f64::min)
         })
         .collect();
-    let least = through.iter().copied().fold(direct, f64::min);
     Some(Bounds {
         least,
         through,
@@ -505,7 +507,8 @@ mod tests {
 
     /// With every visit paid for (so that coming back would pay again),
     /// the completion bound never exceeds the least elementary completion,
-    /// and somewhere it is above the bound that allows 2-cycles.
+    /// nor the node bounds' least route the least elementary route, and
+    /// somewhere the completion bound is above the one that allows 2-cycles.
     #[test]
     fn the_completion_bound_is_below_every_elementary_completion() {
         let (mut checked, mut raised) = (0, 0);
@@ -527,6 +530,23 @@ mod tests {
                     continue;
                 };
                 let comp = completion(&cx, (t0, bucket, nb));
+                // The least route of the segment, and the node bounds' one.
+                let mut route = f64::INFINITY;
+                for x in &seg.entries {
+                    cx.close(x.loc, x.depart, None, |rc, _| route = route.min(rc));
+                    for (j, &(ej, _)) in seg.nodes.iter().enumerate() {
+                        cx.visits(x.loc, x.depart, j, |g, c| {
+                            route = route.min(c + least(&cx, j, g, 1 << ej));
+                        });
+                    }
+                }
+                let bounds =
+                    node_bounds(&inst, &seg, &p, NEVER_AFTER, None, Some(&comp)).expect("a grid");
+                assert!(
+                    bounds.least <= route + 1e-9,
+                    "seed {seed}: least {} above the least route {route}",
+                    bounds.least
+                );
                 for (j, &(ej, _)) in seg.nodes.iter().enumerate() {
                     for b in (0..nb).step_by(7) {
                         let t = t0 + b as Secs * bucket;
