@@ -103,7 +103,10 @@ pub(crate) fn columns<'a>(
     let mut lay = Layout::new(inst, segs, opts.caps);
     let mut cut_rounds = 0;
     let ng = neighbourhoods(inst, opts.ng);
-    let ng_small = (opts.ng_fallback > 0).then(|| neighbourhoods(inst, opts.ng_fallback));
+    // Only a smaller neighbourhood than `opts.ng` is a fallback (the same
+    // one would price the segment again to the same end).
+    let ng_small = (opts.ng_fallback > 0 && opts.ng_fallback < opts.ng)
+        .then(|| neighbourhoods(inst, opts.ng_fallback));
     let (horizons, capped) = horizons(inst, segs, upper);
     let mut cols: Vec<Column> = Vec::new();
     let mut seen: HashSet<column::Key> = HashSet::new();
@@ -266,16 +269,16 @@ pub(crate) fn columns<'a>(
             }
         };
         for group in order.chunks(opts.threads.max(1)) {
-            let jobs: Vec<(usize, bool, Option<u128>)> = group
+            let jobs: Vec<(usize, bool, Option<u128>, bool)> = group
                 .iter()
                 .map(|&s| {
                     let h = heuristic || added > 0 && effort[s] > DEFER_LABELS;
-                    (s, h, theta[s])
+                    (s, h, theta[s], relax_only[s])
                 })
                 .collect();
             let results =
-                super::side_by_side(&jobs, |&(s, h, th)| prices_of(s, h, th, relax_only[s]));
-            for (&(s, heuristic, _), r) in jobs.iter().zip(results) {
+                super::side_by_side(&jobs, |&(s, h, th, relaxed)| prices_of(s, h, th, relaxed));
+            for (&(s, heuristic, _, _), r) in jobs.iter().zip(results) {
                 let Round {
                     priced,
                     relaxed,
