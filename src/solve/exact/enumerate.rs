@@ -35,12 +35,12 @@ pub(crate) struct Bounds {
     pub arcs: Vec<f64>,
 }
 
+/// Buckets at most this many per segment (else no enumeration).
+const MAX_BUCKETS: i64 = 6_000;
+
 /// Search steps per segment at most when listing (else no listing: on
 /// 30-event trips a listing that overflows spent up to 8 s before it did).
 const MAX_CALLS: u64 = 1_000_000;
-
-/// Buckets at most this many per segment (else no enumeration).
-const MAX_BUCKETS: i64 = 6_000;
 
 struct Ctx<'a> {
     inst: &'a Instance,
@@ -155,6 +155,79 @@ impl<'a> Ctx<'a> {
             c,
             cap_step(self.inst, b.unwrap_or(f64::INFINITY), km, gain),
         ))
+    }
+}
+
+/// One way of visiting node `k` (without or with charging) from one
+/// place, with what does not depend on the departure: the passes over
+/// (node, bucket) read these instead of the instance ([`Ctx::visit`]
+/// without a cap, the same values).
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    k: usize,
+    ev: usize,
+    secs: Secs,
+    /// The walk each way (0 without charging).
+    walk: Secs,
+    open: Secs,
+    close: Secs,
+    dur: Secs,
+    /// The charging rate (`None`: no charging).
+    rate: Option<f64>,
+    /// Reduced cost of the drive and the visit.
+    base: f64,
+}
+
+impl Ctx<'_> {
+    /// The visits from `loc` to every node of an event other than `skip`,
+    /// in the order of [`Ctx::visits`].
+    fn steps(&self, loc: usize, skip: Option<usize>) -> Vec<Step> {
+        let (inst, seg, p) = (self.inst, self.seg, self.p);
+        let mut out = Vec::new();
+        for (k, &(e, l)) in seg.nodes.iter().enumerate() {
+            if Some(e) == skip {
+                continue;
+            }
+            for charge in [false, true] {
+                if charge && !inst.can_charge(l) || !seg.charge_ok(e, charge) {
+                    continue;
+                }
+                let w = &inst.windows[e];
+                out.push(Step {
+                    k,
+                    ev: e,
+                    secs: inst.matrix.secs(loc, l),
+                    walk: if charge { inst.walk_s[l] } else { 0 },
+                    open: w.open,
+                    close: w.close,
+                    dur: w.dur,
+                    rate: charge.then_some(inst.rate[l]),
+                    base: p.per_km * inst.matrix.km(loc, l) + p.per_visit[e],
+                });
+            }
+        }
+        out
+    }
+
+    /// Taking step `s` leaving at `t`: the departure and reduced cost, as
+    /// [`Ctx::visit`] gives them (`flex_step`'s schedule and potential gain).
+    #[inline]
+    fn take(&self, s: &Step, t: Secs) -> Option<(Secs, f64)> {
+        let a = t + s.secs;
+        let b = (a + s.walk).max(s.open);
+        if b > s.close {
+            return None;
+        }
+        let g = b + s.dur + s.walk;
+        let c = match s.rate {
+            None => s.base,
+            Some(rate) => {
+                let inst = self.inst;
+                let gain = (rate * (g - a) as f64).min(inst.kmax - inst.kmin).max(0.0);
+                s.base + (inst.weights.epsilon + self.p.per_gain_pre * gain)
+            }
+        };
+        Some((g, c))
     }
 }
 
@@ -278,17 +351,19 @@ fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Completion {
     const CLOSE: usize = usize::MAX;
     let seg = cx.seg;
     let n = seg.nodes.len();
-    let mut comp = vec![vec![f64::INFINITY; nb + 1]; n];
-    let mut first = vec![vec![CLOSE; nb + 1]; n];
-    let mut other = vec![vec![f64::INFINITY; nb + 1]; n];
+    // Per (node, bucket): the least, its first event, the least with another.
+    let mut top = vec![vec![(f64::INFINITY, CLOSE, f64::INFINITY); nb + 1]; n];
+    let steps: Vec<Vec<Step>> = (0..n)
+        .map(|j| cx.steps(seg.nodes[j].1, Some(seg.nodes[j].0)))
+        .collect();
     for b in (0..nb).rev() {
         let t = t0 + b as Secs * bucket;
         for j in 0..n {
             let (ej, loc) = seg.nodes[j];
             // The least, its first event, and the least with another one.
-            let mut top = (f64::INFINITY, CLOSE, f64::INFINITY);
+            let mut here = (f64::INFINITY, CLOSE, f64::INFINITY);
             let mut offer = |v: f64, ev: usize| {
-                let (best, by, second) = &mut top;
+                let (best, by, second) = &mut here;
                 if v < *best {
                     if ev != *by {
                         *second = *best;
@@ -299,29 +374,26 @@ fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Completion {
                 }
             };
             cx.close(loc, t, None, |rc, _| offer(rc, CLOSE));
-            for k in 0..n {
-                let ek = seg.nodes[k].0;
-                if ek == ej {
+            for st in &steps[j] {
+                let Some((g, c)) = cx.take(st, t) else {
                     continue;
-                }
-                cx.visits(loc, t, k, |g, c| {
-                    let gb = (((g - t0) / bucket).max(b as Secs + 1) as usize).min(nb);
-                    let after = if first[k][gb] == ej {
-                        other[k][gb]
-                    } else {
-                        comp[k][gb]
-                    };
-                    offer(c + after, ek);
-                });
+                };
+                let k = st.k;
+                let gb = (((g - t0) / bucket).max(b as Secs + 1) as usize).min(nb);
+                let (least, by, second) = top[k][gb];
+                offer(c + if by == ej { second } else { least }, st.ev);
             }
-            (comp[j][b], first[j][b], other[j][b]) = top;
+            top[j][b] = here;
         }
     }
     Completion {
         t0,
         bucket,
         nb,
-        comp,
+        comp: top
+            .into_iter()
+            .map(|v| v.into_iter().map(|x| x.0).collect())
+            .collect(),
     }
 }
 
@@ -372,6 +444,9 @@ pub(crate) fn node_bounds(
             });
         }
     }
+    let steps: Vec<Vec<Step>> = (0..n)
+        .map(|j| cx.steps(seg.nodes[j].1, Some(seg.nodes[j].0)))
+        .collect();
     for b in 0..nb {
         let t = t0 + b as Secs * bucket;
         for j in 0..n {
@@ -379,17 +454,15 @@ pub(crate) fn node_bounds(
             if !f.is_finite() {
                 continue;
             }
-            let loc = seg.nodes[j].1;
-            for k in 0..n {
-                if seg.nodes[k].0 == seg.nodes[j].0 {
+            for st in &steps[j] {
+                let Some((g, c)) = cx.take(st, t) else {
                     continue;
-                }
-                cx.visits(loc, t, k, |g, c| {
-                    let gb = at(g).max(b + 1);
-                    fwd[k][gb] = fwd[k][gb].min(f + c);
-                    let a = &mut arcs[j * n + k];
-                    *a = a.min(f + c + comp[k][gb]);
-                });
+                };
+                let k = st.k;
+                let gb = at(g).max(b + 1);
+                fwd[k][gb] = fwd[k][gb].min(f + c);
+                let a = &mut arcs[j * n + k];
+                *a = a.min(f + c + comp[k][gb]);
             }
         }
     }

@@ -19,7 +19,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use super::column::{cap_step, close_step, flex_step, time_cost};
+use super::column::{cap_step, close_step, time_cost};
 use super::enumerate::Completion;
 use super::segments::{Segment, exits, latest_arrival};
 use crate::eval::Stop;
@@ -117,6 +117,28 @@ struct Label {
 }
 
 const ROOT: u32 = u32::MAX;
+
+/// One visit a label can make from where it is (without or with charging
+/// at node `j`), with what does not depend on its departure.
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    j: usize,
+    e: usize,
+    charge: bool,
+    secs: Secs,
+    /// The walk each way (0 without charging).
+    walk: Secs,
+    open: Secs,
+    close: Secs,
+    dur: Secs,
+    rate: f64,
+    km: f64,
+    /// Reduced cost of the drive, and of the visit.
+    drive: f64,
+    visit: f64,
+    /// The shortest drive from node j to the closer.
+    back: Secs,
+}
 
 /// The labels alive at one node, field by field and by cost (the
 /// dominance scans read only the cheaper or the dearer ones, in sequence),
@@ -256,12 +278,65 @@ pub(crate) fn price(
             by_event
         })
         .collect();
+    // The same per node as latest departures in order, each with the
+    // events of it and of every earlier one.
+    let late: Vec<(Vec<Secs>, Vec<u128>)> = late
+        .into_iter()
+        .map(|mut by_event| {
+            by_event.sort_unstable();
+            let ds = by_event.iter().map(|x| x.0).collect();
+            let masks = by_event
+                .iter()
+                .scan(0u128, |m, &(_, e)| {
+                    *m |= 1u128 << e;
+                    Some(*m)
+                })
+                .collect();
+            (ds, masks)
+        })
+        .collect();
     let unreachable = |j: usize, g: Secs| {
-        late[j]
-            .iter()
-            .filter(|&&(d, _)| g > d)
-            .fold(0u128, |m, &(_, e)| m | 1u128 << e)
+        let (ds, masks) = &late[j];
+        match ds.partition_point(|&d| d < g) {
+            0 => 0,
+            k => masks[k - 1],
+        }
     };
+    // Per place a label can leave from (the nodes, then the entries),
+    // the visits it can make, with what does not depend on the departure.
+    let steps: Vec<Vec<Step>> = nodes
+        .iter()
+        .map(|&(_, l)| l)
+        .chain(seg.entries.iter().map(|x| x.loc))
+        .map(|from| {
+            let mut out = Vec::new();
+            for (j, &(e, l)) in nodes.iter().enumerate() {
+                for charge in [false, true] {
+                    if charge && !inst.can_charge(l) || !seg.charge_ok(e, charge) {
+                        continue;
+                    }
+                    let w = &inst.windows[e];
+                    let km = inst.matrix.km(from, l);
+                    out.push(Step {
+                        j,
+                        e,
+                        charge,
+                        secs: inst.matrix.secs(from, l),
+                        walk: if charge { inst.walk_s[l] } else { 0 },
+                        open: w.open,
+                        close: w.close,
+                        dur: w.dur,
+                        rate: inst.rate[l],
+                        km,
+                        drive: p.per_km * km,
+                        visit: p.per_visit[e],
+                        back: back[j],
+                    });
+                }
+            }
+            out
+        })
+        .collect();
     let mut arena: Vec<Label> = Vec::new();
     let mut at: Vec<Bucket> = vec![Bucket::default(); nodes.len()];
     let mut heap: BinaryHeap<Reverse<(Secs, u32)>> = BinaryHeap::new();
@@ -352,29 +427,39 @@ pub(crate) fn price(
                 }
             }
         };
-    // Extends from (loc, t, cost, mem) to every node; `parent` is the label index.
+    // Extends from (place, t, cost, mem) to every node; the place is a
+    // node or an entry (`steps`), `parent` the label index.
     let extend = |arena: &mut Vec<Label>,
                   at: &mut Vec<Bucket>,
                   heap: &mut BinaryHeap<Reverse<(Secs, u32)>>,
                   from: (usize, Secs, f64, f64, (u128, u128), u32, u16)|
      -> bool {
-        let (loc, t, cost, cap, (mem, odd), parent, entry) = from;
-        for (j, &(e, l)) in nodes.iter().enumerate() {
+        let (origin, t, cost, cap, (mem, odd), parent, entry) = from;
+        for st in &steps[origin] {
+            let (j, e, charge) = (st.j, st.e, st.charge);
             if mem >> e & 1 == 1 {
                 continue;
             }
-            for charge in [false, true] {
-                if charge && !inst.can_charge(l) || !seg.charge_ok(e, charge) {
+            {
+                // flex_step's schedule and potential gain.
+                let a = t + st.secs;
+                let arrive = (a + st.walk).max(st.open);
+                if arrive > st.close {
                     continue;
                 }
-                let Some((g, km, gain)) = flex_step(inst, t, loc, e, l, charge) else {
+                let g = arrive + st.dur + st.walk;
+                if g + st.back > latest {
                     continue;
+                }
+                let gain = if charge {
+                    (st.rate * (g - a) as f64)
+                        .min(inst.kmax - inst.kmin)
+                        .max(0.0)
+                } else {
+                    0.0
                 };
-                if g + back[j] > latest {
-                    continue;
-                }
-                let b = cap_step(inst, cap, km, gain);
-                let mut c = cost + p.per_km * km + p.per_visit[e];
+                let b = cap_step(inst, cap, st.km, gain);
+                let mut c = cost + st.drive + st.visit;
                 if charge {
                     c += eps + p.per_gain_pre * gain;
                 }
@@ -435,7 +520,7 @@ pub(crate) fn price(
             &mut arena,
             &mut at,
             &mut heap,
-            (x.loc, x.depart, c0, cap, (0, 0), ROOT, k as u16),
+            (nodes.len() + k, x.depart, c0, cap, (0, 0), ROOT, k as u16),
         ) {
             exact = false;
         }
@@ -454,7 +539,15 @@ pub(crate) fn price(
             &mut arena,
             &mut at,
             &mut heap,
-            (loc, l.t, l.cost, l.cap, (l.mem, l.odd), idx, l.entry),
+            (
+                l.node as usize,
+                l.t,
+                l.cost,
+                l.cap,
+                (l.mem, l.odd),
+                idx,
+                l.entry,
+            ),
         ) {
             exact = false;
         }
