@@ -317,7 +317,10 @@ fn cg_stats(cg: &CgOutcome) -> Vec<(String, String)> {
         ("cg_cuts".to_string(), cg.cuts.to_string()),
         (
             "bp_nodes".to_string(),
-            format!("{} solved, {} open", cg.tree.0, cg.tree.1),
+            format!(
+                "{} solved, {} open, {} listed",
+                cg.tree.0, cg.tree.1, cg.listed_parts
+            ),
         ),
         (
             "cg_secs".to_string(),

@@ -21,6 +21,9 @@ use super::segments::{self, Segment};
 use crate::eval::{Cost, Stop};
 use crate::instance::Instance;
 
+/// Search steps per segment at most when listing a part's gap.
+const PART_LIST_STEPS: u64 = 50_000;
+
 /// A share of a route's LP value below which it counts as zero.
 const EPS: f64 = 1e-6;
 
@@ -102,10 +105,12 @@ pub fn solve(
         return close(root, tail);
     }
     let full = narrowed(segs.clone(), &root);
-    // Below the root no listing (measured: it cost more nodes than it closed).
+    // Below the root a listing only where it is cheap (`part_list`).
     // Nodes are solved side by side, each pricing on one thread.
     let child = CgOptions {
-        enumerate: 0,
+        enumerate: opts.part_list,
+        part: true,
+        list_steps: PART_LIST_STEPS,
         threads: 1,
         // The tree's LPs are hot unless they are hot nowhere.
         hot: if opts.hot == Hot::Off {
@@ -126,6 +131,7 @@ pub fn solve(
         ub,
         solved: 0,
         labels: 0,
+        listed: 0,
     };
     let pool = std::mem::take(&mut root.pool);
     let (cols, x) = usable(inst, &full, (&pool, &root.x, &root.duals), ub, opts);
@@ -161,6 +167,7 @@ pub fn solve(
         .collect();
     let lower = open.iter().copied().fold(tree.ub, f64::min);
     root.tree = (tree.solved, open.len());
+    root.listed_parts = tree.listed;
     root.labels += tree.labels;
     root.columns = tree.pool.len();
     if tree.best.as_ref().is_some_and(|b| {
@@ -191,6 +198,8 @@ struct Tree {
     /// Parts taken to be solved.
     solved: usize,
     labels: usize,
+    /// Parts whose gap was listed whole.
+    listed: usize,
 }
 
 /// A solved part: its outcome and, unless it closed, its split with the
@@ -263,6 +272,7 @@ impl Tree {
     /// split, or left open without a candidate.
     fn file(&mut self, open: Open, (mut out, children): Solved, out_of_time: bool) {
         self.labels += out.labels;
+        self.listed += usize::from(out.enumerated > 0);
         if let Some(plan) = out.plan.take() {
             self.offer(plan);
         }
@@ -822,4 +832,83 @@ mod tests {
     }
 
     const LIMIT: usize = 400;
+
+    /// Parts that list the routes of their whole gap and let the integer
+    /// master over them decide the part: the tree's bound still holds, a
+    /// closed tree ends at the optimum the tree without listing proves, and
+    /// some parts are decided that way.
+    #[test]
+    fn parts_decided_by_listing_their_gap_keep_the_optimum_and_the_bound() {
+        let (mut listed, mut fewer, mut compared, mut found) = (0, 0, 0, 0);
+        for seed in 742..750u64 {
+            let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
+            let warm = bfd::bfd_route(&inst);
+            let cancel = AtomicBool::new(false);
+            let tree = |part_list: usize| {
+                let opts = CgOptions {
+                    enumerate: 0,
+                    max_nodes: 80,
+                    part_list,
+                    ..CgOptions::default()
+                };
+                solve(&inst, &warm, None, &opts, &cancel)
+            };
+            let plain = tree(0);
+            let Some(f) = plain
+                .plan
+                .as_ref()
+                .filter(|_| plain.proven && plain.tree.0 > 0)
+                .map(|p| p.1.objective)
+            else {
+                continue;
+            };
+            let with = tree(2_000);
+            assert_eq!(plain.listed_parts, 0, "seed {seed}: listed without a limit");
+            listed += with.listed_parts;
+            let b = with.bound.unwrap_or(f64::NEG_INFINITY);
+            assert!(
+                b <= f + 1e-9,
+                "seed {seed}: bound {b} above the optimum {f}"
+            );
+            assert!(with.proven, "seed {seed}: not closed within the parts");
+            let got = with.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
+            assert!(
+                (got - f).abs() <= 1e-6 * f.abs().max(1e-3),
+                "seed {seed}: {got} vs {f}"
+            );
+            compared += 1;
+            fewer += usize::from(with.tree.0 < plain.tree.0);
+            // A part whose upper bound is above the optimum must find it
+            // when its listing covers the gap.
+            let opts = CgOptions {
+                part: true,
+                enumerate: 2_000,
+                list_steps: 50_000,
+                max_nodes: 0,
+                ..CgOptions::default()
+            };
+            let upper = f + 0.002 * f.abs();
+            let segs = segments::segments(&inst);
+            let part = cg::node(&inst, &segs, Vec::new(), &[], Some(upper), &opts, &cancel);
+            let b = part.bound.unwrap_or(f64::NEG_INFINITY);
+            assert!(b <= f + 1e-9, "seed {seed}: part bound {b} above {f}");
+            if part.enumerated > 0 {
+                let got = part.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
+                assert!(
+                    part.proven && (got - f).abs() <= 1e-6 * f.abs().max(1e-3),
+                    "seed {seed}: the listed part gave {got} (proven {}) vs {f}",
+                    part.proven
+                );
+                found += 1;
+            }
+            eprintln!(
+                "seed {seed}: f {f:.6} parts {} → {} ({} listed)",
+                plain.tree.0, with.tree.0, with.listed_parts
+            );
+        }
+        assert!(compared >= 2, "only {compared} trees branched and closed");
+        assert!(listed > 0, "no part was decided by its listing");
+        assert!(fewer > 0, "listing never saved a part");
+        assert!(found > 0, "no part above the optimum listed its gap");
+    }
 }

@@ -549,10 +549,12 @@ impl Tail<'_> {
         // the generated routes.
         let mut found: Option<(Vec<Stop>, Cost)> = out.plan.take();
         let t = Instant::now();
-        if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
-            let u = found.as_ref().map_or(u, |f| f.1.objective);
-            if cost.feasible() && cost.objective < u {
-                found = Some((route, cost));
+        if !opts.part {
+            if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
+                let u = found.as_ref().map_or(u, |f| f.1.objective);
+                if cost.feasible() && cost.objective < u {
+                    found = Some((route, cost));
+                }
             }
         }
         out.secs[3] += t.elapsed().as_secs_f64();
@@ -567,20 +569,26 @@ impl Tail<'_> {
         let t = Instant::now();
         let mut gap = u - l;
         let mut ceiling = None;
-        for _ in 0..LIST_ATTEMPTS {
+        // A part lists the whole gap or nothing, its integer master over
+        // the listed routes alone (the generated ones outside the gap are
+        // in no plan better than u).
+        let (attempts, in_all) = if opts.part {
+            (1, opts.enumerate)
+        } else {
+            (LIST_ATTEMPTS, MAX_INTEGER_COLUMNS)
+        };
+        for _ in 0..attempts {
             if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
                 break;
             }
             let (mut listed, mut n) = (Vec::new(), 0);
             let complete = work.iter().enumerate().all(|(s, seg)| {
                 let p = lay.prices(inst, segs, s, &y);
-                let room = opts
-                    .enumerate
-                    .min(MAX_INTEGER_COLUMNS.saturating_sub(n))
-                    .max(1);
+                let room = opts.enumerate.min(in_all.saturating_sub(n)).max(1);
                 let thr = mins[s] + gap + tol;
+                let limits = (room, opts.list_steps);
                 let Some(rs) =
-                    enumerate::routes(inst, seg, &p, horizons[s], thr, room, opts.deadline)
+                    enumerate::routes(inst, seg, &p, horizons[s], thr, limits, opts.deadline)
                 else {
                     return false;
                 };
@@ -593,8 +601,13 @@ impl Tail<'_> {
             });
             if complete {
                 out.enumerated = n;
-                for c in listed {
-                    push(&mut cols, c);
+                if opts.part {
+                    let mut own = HashSet::new();
+                    cols = listed.into_iter().filter(|c| own.insert(c.key())).collect();
+                } else {
+                    for c in listed {
+                        push(&mut cols, c);
+                    }
                 }
                 ceiling = Some(l + gap);
                 break;

@@ -38,10 +38,6 @@ pub(crate) struct Bounds {
 /// Buckets at most this many per segment (else no enumeration).
 const MAX_BUCKETS: i64 = 6_000;
 
-/// Search steps per segment at most when listing (else no listing: on
-/// 30-event trips a listing that overflows spent up to 8 s before it did).
-const MAX_CALLS: u64 = 1_000_000;
-
 struct Ctx<'a> {
     inst: &'a Instance,
     seg: &'a Segment,
@@ -51,6 +47,8 @@ struct Ctx<'a> {
     sr: CutBits,
     deadline: Option<Instant>,
     calls: Cell<u64>,
+    /// Search steps at most when listing.
+    max_calls: u64,
 }
 
 impl<'a> Ctx<'a> {
@@ -71,6 +69,7 @@ impl<'a> Ctx<'a> {
             sr: CutBits::new(inst, p),
             deadline,
             calls: Cell::new(0),
+            max_calls: u64::MAX,
         }
     }
 
@@ -233,17 +232,19 @@ impl Ctx<'_> {
 
 /// Every elementary route of `seg` with reduced cost ≤ `threshold`, or
 /// `None` when more than `limit` exist, the search takes more than
-/// [`MAX_CALLS`] steps, the time span is too long or the deadline passes.
+/// `steps` steps, the time span is too long or the deadline passes.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn routes(
     inst: &Instance,
     seg: &Segment,
     p: &Prices,
     horizon: Secs,
     threshold: f64,
-    limit: usize,
+    (limit, steps): (usize, u64),
     deadline: Option<Instant>,
 ) -> Option<Vec<Route>> {
-    let cx = Ctx::new(inst, seg, p, horizon, deadline);
+    let mut cx = Ctx::new(inst, seg, p, horizon, deadline);
+    cx.max_calls = steps;
     let comp = completion(&cx, grid(&cx)?);
     let mut out = Vec::new();
     let mut path: Vec<Stop> = Vec::new();
@@ -493,7 +494,7 @@ fn dfs(
     out: &mut Vec<Route>,
 ) -> bool {
     cx.calls.set(cx.calls.get() + 1);
-    if cx.calls.get() > MAX_CALLS
+    if cx.calls.get() > cx.max_calls
         || (cx.calls.get().is_multiple_of(4096) && cx.deadline.is_some_and(|d| Instant::now() >= d))
     {
         return false;

@@ -9,6 +9,15 @@ use crate::eval::{Cost, Stop};
 pub struct CgOptions {
     /// Routes listed per segment at most when closing the gap (0: no listing).
     pub enumerate: usize,
+    /// A part below the root: its gap is closed by listing the routes of
+    /// the whole gap (at most `enumerate` in all, `list_steps` search steps
+    /// per segment) and the integer master over those alone, or not at all.
+    pub part: bool,
+    /// Routes listed in all at most when closing a tree part's gap (0: no
+    /// listing below the root).
+    pub part_list: usize,
+    /// Search steps per segment at most when listing.
+    pub list_steps: u64,
     /// Rounds (master LP + pricing of every segment) at most.
     pub max_rounds: usize,
     /// Labels per exact pricing call at most; a segment whose call stops
@@ -73,6 +82,9 @@ impl Default for CgOptions {
     fn default() -> Self {
         CgOptions {
             enumerate: 200_000,
+            part: false,
+            part_list: 2_000,
+            list_steps: 1_000_000,
             max_rounds: 400,
             max_labels: 50_000,
             heuristic_labels: 5_000,
@@ -142,6 +154,9 @@ pub struct CgOutcome {
     /// Branch-and-price nodes solved after the root, and those left open
     /// at the end (by the limit, or with no branching candidate).
     pub tree: (usize, usize),
+    /// Parts below the root whose gap was listed whole (their integer
+    /// master then decides them).
+    pub listed_parts: usize,
     /// The columns of the column generation (the listed ones left out).
     pub(crate) pool: Vec<super::column::Column>,
     /// The last master LP's values of the first columns of `pool`.

@@ -49,6 +49,7 @@ pub(super) const EXACT_KEYS: &[&str] = &[
     "root",
     "threads",
     "hot",
+    "list",
 ];
 
 /// The exact solver: `share` of the time for the route master (0.95; root and
@@ -62,7 +63,8 @@ pub(super) const EXACT_KEYS: &[&str] = &[
 /// `strong`, the
 /// candidates strong branching tries (0: none); `probe`, the best of them
 /// scored again after heuristic pricing of their parts (0, the default:
-/// none); `root`, the share of the
+/// none); `list`, the routes a tree part lists at most to decide its
+/// gap by an integer master (0: no listing below the root); `root`, the share of the
 /// time the root alone may use (its listing and integer master included);
 /// `threads`, the tree nodes solved side by side (0, the default: one per core);
 /// `hot`, the column generation's master LPs re-solved from the last
@@ -93,6 +95,7 @@ pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError>
             }
             "strong" => e.cg.strong = number(key, value, "a whole number of candidates")?,
             "probe" => e.cg.probe = number(key, value, "a whole number of candidates")?,
+            "list" => e.cg.part_list = number(key, value, "a whole number of routes")?,
             "threads" => e.cg.threads = number(key, value, "a whole number of threads")?,
             "hot" => {
                 e.cg.hot = match value.to_ascii_lowercase().as_str() {
