@@ -83,7 +83,7 @@ impl Default for CgOptions {
         CgOptions {
             enumerate: 200_000,
             part: false,
-            part_list: 2_000,
+            part_list: 5_000,
             list_steps: 1_000_000,
             max_rounds: 400,
             max_labels: 50_000,
