@@ -816,10 +816,7 @@ mod tests {
             );
             if small.proven {
                 let got = small.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
-                assert!(
-                    (got - f).abs() <= 1e-6 * f.abs().max(1e-3),
-                    "seed {seed}: {got} vs {f}"
-                );
+                assert!(same(got, f), "seed {seed}: {got} vs {f}");
                 closed += 1;
             }
             eprintln!(
@@ -832,6 +829,11 @@ mod tests {
     }
 
     const LIMIT: usize = 400;
+
+    /// Two objectives equal within the tests' tolerance.
+    fn same(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-6 * b.abs().max(1e-3)
+    }
 
     /// Parts that list the routes of their whole gap and let the integer
     /// master over them decide the part: the tree's bound still holds, a
@@ -872,10 +874,7 @@ mod tests {
             );
             assert!(with.proven, "seed {seed}: not closed within the parts");
             let got = with.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
-            assert!(
-                (got - f).abs() <= 1e-6 * f.abs().max(1e-3),
-                "seed {seed}: {got} vs {f}"
-            );
+            assert!(same(got, f), "seed {seed}: {got} vs {f}");
             compared += 1;
             fewer += usize::from(with.tree.0 < plain.tree.0);
             // A part whose upper bound is above the optimum must find it
@@ -895,7 +894,7 @@ mod tests {
             if part.enumerated > 0 {
                 let got = part.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
                 assert!(
-                    part.proven && (got - f).abs() <= 1e-6 * f.abs().max(1e-3),
+                    part.proven && same(got, f),
                     "seed {seed}: the listed part gave {got} (proven {}) vs {f}",
                     part.proven
                 );

@@ -59,28 +59,104 @@ pub(crate) fn flex_step(
     loc: usize,
     charge: bool,
 ) -> Option<(Secs, f64, f64)> {
-    let w = &inst.windows[ev];
-    let a = t + inst.matrix.secs(from, loc);
-    let walk = if charge { inst.walk_s[loc] } else { 0 };
-    let b = (a + walk).max(w.open);
-    if b > w.close {
-        return None;
+    let v = Visit::new(inst, from, (0, ev, loc), charge);
+    v.at(inst, t).map(|(g, gain)| (g, v.km, gain))
+}
+
+/// A visit of flexible node `node` (event `ev`, without or with charging)
+/// from one place, with what does not depend on the departure: what
+/// [`flex_step`] computes, read from tables by the passes and the labelling.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Visit {
+    pub node: usize,
+    pub ev: usize,
+    pub charge: bool,
+    secs: Secs,
+    /// The walk each way (0 without charging).
+    walk: Secs,
+    open: Secs,
+    close: Secs,
+    dur: Secs,
+    rate: f64,
+    /// Road km driven to it.
+    pub km: f64,
+}
+
+impl Visit {
+    /// Visiting `(node, ev, loc)` from `from`.
+    #[inline]
+    pub fn new(
+        inst: &Instance,
+        from: usize,
+        (node, ev, loc): (usize, usize, usize),
+        charge: bool,
+    ) -> Visit {
+        let w = &inst.windows[ev];
+        Visit {
+            node,
+            ev,
+            charge,
+            secs: inst.matrix.secs(from, loc),
+            walk: if charge { inst.walk_s[loc] } else { 0 },
+            open: w.open,
+            close: w.close,
+            dur: w.dur,
+            rate: inst.rate[loc],
+            km: inst.matrix.km(from, loc),
+        }
     }
-    let g = b + w.dur + walk;
-    let gain = if charge {
-        potential(inst, loc, g - a)
-    } else {
-        0.0
-    };
-    Some((g, inst.matrix.km(from, loc), gain))
+
+    /// Leaving at `t`: the departure and the potential gain; `None` when late.
+    #[inline]
+    pub fn at(&self, inst: &Instance, t: Secs) -> Option<(Secs, f64)> {
+        let a = t + self.secs;
+        let b = (a + self.walk).max(self.open);
+        if b > self.close {
+            return None;
+        }
+        let g = b + self.dur + self.walk;
+        let gain = if self.charge {
+            potential_at(inst, self.rate, g - a)
+        } else {
+            0.0
+        };
+        Some((g, gain))
+    }
+}
+
+/// The visits from `from` to the nodes of `seg` of an event other than
+/// `skip`, without and (where the place has a charger) with charging, as
+/// the segment's restrictions allow, node by node.
+pub(crate) fn visits_from(
+    inst: &Instance,
+    seg: &Segment,
+    from: usize,
+    skip: Option<usize>,
+) -> impl Iterator<Item = Visit> {
+    seg.nodes
+        .iter()
+        .enumerate()
+        .filter(move |&(_, &(e, _))| Some(e) != skip)
+        .flat_map(move |(j, &(e, l))| {
+            [false, true]
+                .into_iter()
+                .filter(move |&charge| {
+                    !(charge && !inst.can_charge(l) || !seg.charge_ok(e, charge))
+                })
+                .map(move |charge| Visit::new(inst, from, (j, e, l), charge))
+        })
 }
 
 /// The potential gain at `loc` over `secs` plugged seconds.
 #[inline]
 pub(crate) fn potential(inst: &Instance, loc: usize, secs: Secs) -> f64 {
-    (inst.rate[loc] * secs as f64)
-        .min(inst.kmax - inst.kmin)
-        .max(0.0)
+    potential_at(inst, inst.rate[loc], secs)
+}
+
+/// The potential gain at a charger of `rate` over `secs` plugged seconds.
+#[inline]
+fn potential_at(inst: &Instance, rate: f64, secs: Secs) -> f64 {
+    (rate * secs as f64).min(inst.kmax - inst.kmin).max(0.0)
 }
 
 /// Arriving at the closer: the arrival, km, potential gain; `None` when late.

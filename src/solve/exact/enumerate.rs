@@ -15,7 +15,7 @@
 use std::cell::Cell;
 use std::time::Instant;
 
-use super::column::{cap_step, close_step, flex_step, time_cost};
+use super::column::{self, Visit, cap_step, close_step, flex_step, time_cost};
 use super::pricing::{CutBits, Prices};
 use super::segments::{Segment, exits, latest_arrival};
 use crate::eval::Stop;
@@ -157,23 +157,12 @@ impl<'a> Ctx<'a> {
     }
 }
 
-/// One way of visiting node `k` (without or with charging) from one
-/// place, with what does not depend on the departure: the passes over
+/// A visit with the reduced cost of its drive and stay: the passes over
 /// (node, bucket) read these instead of the instance ([`Ctx::visit`]
 /// without a cap, the same values).
 #[derive(Debug, Clone, Copy)]
 struct Step {
-    k: usize,
-    ev: usize,
-    secs: Secs,
-    /// The walk each way (0 without charging).
-    walk: Secs,
-    open: Secs,
-    close: Secs,
-    dur: Secs,
-    /// The charging rate (`None`: no charging).
-    rate: Option<f64>,
-    /// Reduced cost of the drive and the visit.
+    visit: Visit,
     base: f64,
 }
 
@@ -181,50 +170,24 @@ impl Ctx<'_> {
     /// The visits from `loc` to every node of an event other than `skip`,
     /// in the order of [`Ctx::visits`].
     fn steps(&self, loc: usize, skip: Option<usize>) -> Vec<Step> {
-        let (inst, seg, p) = (self.inst, self.seg, self.p);
-        let mut out = Vec::new();
-        for (k, &(e, l)) in seg.nodes.iter().enumerate() {
-            if Some(e) == skip {
-                continue;
-            }
-            for charge in [false, true] {
-                if charge && !inst.can_charge(l) || !seg.charge_ok(e, charge) {
-                    continue;
-                }
-                let w = &inst.windows[e];
-                out.push(Step {
-                    k,
-                    ev: e,
-                    secs: inst.matrix.secs(loc, l),
-                    walk: if charge { inst.walk_s[l] } else { 0 },
-                    open: w.open,
-                    close: w.close,
-                    dur: w.dur,
-                    rate: charge.then_some(inst.rate[l]),
-                    base: p.per_km * inst.matrix.km(loc, l) + p.per_visit[e],
-                });
-            }
-        }
-        out
+        let p = self.p;
+        column::visits_from(self.inst, self.seg, loc, skip)
+            .map(|visit| Step {
+                base: p.per_km * visit.km + p.per_visit[visit.ev],
+                visit,
+            })
+            .collect()
     }
 
     /// Taking step `s` leaving at `t`: the departure and reduced cost, as
-    /// [`Ctx::visit`] gives them (`flex_step`'s schedule and potential gain).
+    /// [`Ctx::visit`] gives them.
     #[inline]
     fn take(&self, s: &Step, t: Secs) -> Option<(Secs, f64)> {
-        let a = t + s.secs;
-        let b = (a + s.walk).max(s.open);
-        if b > s.close {
-            return None;
-        }
-        let g = b + s.dur + s.walk;
-        let c = match s.rate {
-            None => s.base,
-            Some(rate) => {
-                let inst = self.inst;
-                let gain = (rate * (g - a) as f64).min(inst.kmax - inst.kmin).max(0.0);
-                s.base + (inst.weights.epsilon + self.p.per_gain_pre * gain)
-            }
+        let (g, gain) = s.visit.at(self.inst, t)?;
+        let c = if s.visit.charge {
+            s.base + (self.inst.weights.epsilon + self.p.per_gain_pre * gain)
+        } else {
+            s.base
         };
         Some((g, c))
     }
@@ -379,10 +342,10 @@ fn completion(cx: &Ctx, (t0, bucket, nb): (Secs, Secs, usize)) -> Completion {
                 let Some((g, c)) = cx.take(st, t) else {
                     continue;
                 };
-                let k = st.k;
+                let k = st.visit.node;
                 let gb = (((g - t0) / bucket).max(b as Secs + 1) as usize).min(nb);
                 let (least, by, second) = top[k][gb];
-                offer(c + if by == ej { second } else { least }, st.ev);
+                offer(c + if by == ej { second } else { least }, st.visit.ev);
             }
             top[j][b] = here;
         }
@@ -459,7 +422,7 @@ pub(crate) fn node_bounds(
                 let Some((g, c)) = cx.take(st, t) else {
                     continue;
                 };
-                let k = st.k;
+                let k = st.visit.node;
                 let gb = at(g).max(b + 1);
                 fwd[k][gb] = fwd[k][gb].min(f + c);
                 let a = &mut arcs[j * n + k];

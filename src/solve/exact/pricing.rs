@@ -19,7 +19,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use super::column::{cap_step, close_step, time_cost};
+use super::column::{Visit, cap_step, close_step, time_cost, visits_from};
 use super::enumerate::Completion;
 use super::segments::{Segment, exits, latest_arrival};
 use crate::eval::Stop;
@@ -118,25 +118,14 @@ struct Label {
 
 const ROOT: u32 = u32::MAX;
 
-/// One visit a label can make from where it is (without or with charging
-/// at node `j`), with what does not depend on its departure.
+/// One visit a label can make from where it is, with the reduced cost of
+/// its drive and of the visit, and the shortest drive from there to the
+/// closer.
 #[derive(Debug, Clone, Copy)]
 struct Step {
-    j: usize,
-    e: usize,
-    charge: bool,
-    secs: Secs,
-    /// The walk each way (0 without charging).
-    walk: Secs,
-    open: Secs,
-    close: Secs,
-    dur: Secs,
-    rate: f64,
-    km: f64,
-    /// Reduced cost of the drive, and of the visit.
+    visit: Visit,
     drive: f64,
-    visit: f64,
-    /// The shortest drive from node j to the closer.
+    cost: f64,
     back: Secs,
 }
 
@@ -309,32 +298,14 @@ pub(crate) fn price(
         .map(|&(_, l)| l)
         .chain(seg.entries.iter().map(|x| x.loc))
         .map(|from| {
-            let mut out = Vec::new();
-            for (j, &(e, l)) in nodes.iter().enumerate() {
-                for charge in [false, true] {
-                    if charge && !inst.can_charge(l) || !seg.charge_ok(e, charge) {
-                        continue;
-                    }
-                    let w = &inst.windows[e];
-                    let km = inst.matrix.km(from, l);
-                    out.push(Step {
-                        j,
-                        e,
-                        charge,
-                        secs: inst.matrix.secs(from, l),
-                        walk: if charge { inst.walk_s[l] } else { 0 },
-                        open: w.open,
-                        close: w.close,
-                        dur: w.dur,
-                        rate: inst.rate[l],
-                        km,
-                        drive: p.per_km * km,
-                        visit: p.per_visit[e],
-                        back: back[j],
-                    });
-                }
-            }
-            out
+            visits_from(inst, seg, from, None)
+                .map(|visit| Step {
+                    drive: p.per_km * visit.km,
+                    cost: p.per_visit[visit.ev],
+                    back: back[visit.node],
+                    visit,
+                })
+                .collect()
         })
         .collect();
     let mut arena: Vec<Label> = Vec::new();
@@ -436,79 +407,72 @@ pub(crate) fn price(
      -> bool {
         let (origin, t, cost, cap, (mem, odd), parent, entry) = from;
         for st in &steps[origin] {
-            let (j, e, charge) = (st.j, st.e, st.charge);
+            let Visit {
+                node: j,
+                ev: e,
+                charge,
+                km,
+                ..
+            } = st.visit;
             if mem >> e & 1 == 1 {
                 continue;
             }
-            {
-                // flex_step's schedule and potential gain.
-                let a = t + st.secs;
-                let arrive = (a + st.walk).max(st.open);
-                if arrive > st.close {
-                    continue;
-                }
-                let g = arrive + st.dur + st.walk;
-                if g + st.back > latest {
-                    continue;
-                }
-                let gain = if charge {
-                    (st.rate * (g - a) as f64)
-                        .min(inst.kmax - inst.kmin)
-                        .max(0.0)
-                } else {
-                    0.0
-                };
-                let b = cap_step(inst, cap, st.km, gain);
-                let mut c = cost + st.drive + st.visit;
-                if charge {
-                    c += eps + p.per_gain_pre * gain;
-                }
-                let m = (mem & ng[e]) | (1u128 << e) | unreachable(j, g);
-                let (paid, odd) = sr.visit(odd, e);
-                c += paid;
-                if prune.is_some_and(|(comp, t)| c + comp.after(j, g) >= t - TIE) {
-                    continue;
-                }
-                let bk = &mut at[j];
-                // A label that dominates costs no more, one dominated no less.
-                let lim = c + 1e-12;
-                if bk.any_cheaper(lim, g, |k| {
-                    bk.cost[k] + slack(b, bk.cap[k]) + owed(bk.odd[k] & !odd) <= lim
-                        && (heuristic || bk.mem[k] & !m == 0)
-                }) {
-                    continue;
-                }
-                bk.drop_dearer(c, g, |cost, cap, mem, ods, idx| {
-                    let gone = c + slack(cap, b) + owed(odd & !ods) <= cost
-                        && (heuristic || m & !mem == 0);
-                    if gone {
-                        arena[idx as usize].alive = false;
-                    }
-                    gone
-                });
-                if arena.len() >= max_labels
-                    || (arena.len().is_multiple_of(4096)
-                        && deadline.is_some_and(|d| Instant::now() >= d))
-                {
-                    return false;
-                }
-                let idx = arena.len() as u32;
-                let label = Label {
-                    node: j as u32,
-                    t: g,
-                    cost: c,
-                    cap: b,
-                    mem: m,
-                    odd,
-                    parent,
-                    charge,
-                    entry,
-                    alive: true,
-                };
-                at[j].insert(&label, idx);
-                arena.push(label);
-                heap.push(Reverse((g, idx)));
+            let Some((g, gain)) = st.visit.at(inst, t) else {
+                continue;
+            };
+            if g + st.back > latest {
+                continue;
             }
+            let b = cap_step(inst, cap, km, gain);
+            let mut c = cost + st.drive + st.cost;
+            if charge {
+                c += eps + p.per_gain_pre * gain;
+            }
+            let m = (mem & ng[e]) | (1u128 << e) | unreachable(j, g);
+            let (paid, odd) = sr.visit(odd, e);
+            c += paid;
+            if prune.is_some_and(|(comp, t)| c + comp.after(j, g) >= t - TIE) {
+                continue;
+            }
+            let bk = &mut at[j];
+            // A label that dominates costs no more, one dominated no less.
+            let lim = c + 1e-12;
+            if bk.any_cheaper(lim, g, |k| {
+                bk.cost[k] + slack(b, bk.cap[k]) + owed(bk.odd[k] & !odd) <= lim
+                    && (heuristic || bk.mem[k] & !m == 0)
+            }) {
+                continue;
+            }
+            bk.drop_dearer(c, g, |cost, cap, mem, ods, idx| {
+                let gone =
+                    c + slack(cap, b) + owed(odd & !ods) <= cost && (heuristic || m & !mem == 0);
+                if gone {
+                    arena[idx as usize].alive = false;
+                }
+                gone
+            });
+            if arena.len() >= max_labels
+                || (arena.len().is_multiple_of(4096)
+                    && deadline.is_some_and(|d| Instant::now() >= d))
+            {
+                return false;
+            }
+            let idx = arena.len() as u32;
+            let label = Label {
+                node: j as u32,
+                t: g,
+                cost: c,
+                cap: b,
+                mem: m,
+                odd,
+                parent,
+                charge,
+                entry,
+                alive: true,
+            };
+            at[j].insert(&label, idx);
+            arena.push(label);
+            heap.push(Reverse((g, idx)));
         }
         true
     };
