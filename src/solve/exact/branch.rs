@@ -111,6 +111,7 @@ pub fn solve(
         enumerate: opts.part_list,
         part: true,
         list_steps: PART_LIST_STEPS,
+        cut_rounds: opts.part_cuts,
         threads: 1,
         // The tree's LPs are hot unless they are hot nowhere.
         hot: if opts.hot == Hot::Off {
@@ -132,6 +133,7 @@ pub fn solve(
         solved: 0,
         labels: 0,
         listed: 0,
+        cuts: 0,
     };
     let pool = std::mem::take(&mut root.pool);
     let (cols, x) = usable(inst, &full, (&pool, &root.x, &root.duals), ub, opts);
@@ -169,6 +171,7 @@ pub fn solve(
     root.tree = (tree.solved, open.len());
     root.listed_parts = tree.listed;
     root.labels += tree.labels;
+    root.cuts += tree.cuts;
     root.columns = tree.pool.len();
     if tree.best.as_ref().is_some_and(|b| {
         root.plan
@@ -200,6 +203,8 @@ struct Tree {
     labels: usize,
     /// Parts whose gap was listed whole.
     listed: usize,
+    /// Subset-row cuts the parts added.
+    cuts: usize,
 }
 
 /// A solved part: its outcome and, unless it closed, its split with the
@@ -273,6 +278,7 @@ impl Tree {
     fn file(&mut self, open: Open, (mut out, children): Solved, out_of_time: bool) {
         self.labels += out.labels;
         self.listed += usize::from(out.enumerated > 0);
+        self.cuts += out.cuts;
         if let Some(plan) = out.plan.take() {
             self.offer(plan);
         }
@@ -833,6 +839,63 @@ mod tests {
     /// Two objectives equal within the tests' tolerance.
     fn same(a: f64, b: f64) -> bool {
         (a - b).abs() <= 1e-6 * b.abs().max(1e-3)
+    }
+
+    /// Parts that separate subset-row cuts of their own (each starts
+    /// without any): the tree's bound still holds, a closed tree ends at
+    /// the optimum the tree without cuts proves, and cuts are separated.
+    #[test]
+    fn parts_with_subset_row_cuts_keep_the_optimum_and_the_bound() {
+        let (mut cuts, mut compared) = (0, 0);
+        for seed in 724..741u64 {
+            let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
+            let warm = bfd::bfd_route(&inst);
+            let cancel = AtomicBool::new(false);
+            let tree = |part_cuts: usize, max_nodes: usize| {
+                let opts = CgOptions {
+                    enumerate: 0,
+                    part_list: 0,
+                    max_nodes,
+                    part_cuts,
+                    ..CgOptions::default()
+                };
+                solve(&inst, &warm, None, &opts, &cancel)
+            };
+            let plain = tree(0, 80);
+            let Some(f) = plain
+                .plan
+                .as_ref()
+                .filter(|_| plain.proven && plain.tree.0 > 0)
+                .map(|p| p.1.objective)
+            else {
+                continue;
+            };
+            assert_eq!(plain.cuts, 0, "seed {seed}: cuts without cut rounds");
+            // The bound of a tree stopped early, and of one run to the end.
+            let early = tree(3, 4).bound.unwrap_or(f64::NEG_INFINITY);
+            assert!(
+                early <= f + 1e-9,
+                "seed {seed}: bound {early} after 4 parts above the optimum {f}"
+            );
+            let with = tree(3, 80);
+            cuts += with.cuts;
+            let b = with.bound.unwrap_or(f64::NEG_INFINITY);
+            assert!(
+                b <= f + 1e-9,
+                "seed {seed}: bound {b} above the optimum {f}"
+            );
+            if with.proven {
+                let got = with.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
+                assert!(same(got, f), "seed {seed}: {got} vs {f}");
+                compared += 1;
+            }
+            eprintln!(
+                "seed {seed}: f {f:.6} parts {} → {} ({} cuts)",
+                plain.tree.0, with.tree.0, with.cuts
+            );
+        }
+        assert!(compared >= 2, "only {compared} trees with cuts closed");
+        assert!(cuts > 0, "no part separated a cut");
     }
 
     /// Parts that list the routes of their whole gap and let the integer

@@ -47,6 +47,9 @@ pub struct CgOptions {
     pub cut_rounds: usize,
     /// Cuts added per separation round at most.
     pub cuts_per_round: usize,
+    /// Rounds of subset-row cut separation at most in each tree part
+    /// (`cut_rounds` is the root's; a part starts without cuts).
+    pub part_cuts: usize,
     /// Branch-and-price nodes at most after the root (0: the root only).
     pub max_nodes: usize,
     /// Strong branching: the branching candidates whose parts' restricted
@@ -97,6 +100,7 @@ impl Default for CgOptions {
             caps: true,
             cut_rounds: 0,
             cuts_per_round: 16,
+            part_cuts: 0,
             max_nodes: 100_000,
             strong: 16,
             probe: 0,
@@ -133,7 +137,7 @@ pub struct CgOutcome {
     /// the gap between the two is what the master's battery relaxation
     /// leaves out of that plan).
     pub warm_master: Option<f64>,
-    /// Subset-row cuts added.
+    /// Subset-row cuts added (at the root and, for the tree, in its parts).
     pub cuts: usize,
     /// Why no bound could be computed, if so.
     pub note: Option<String>,

@@ -50,6 +50,8 @@ pub(super) const EXACT_KEYS: &[&str] = &[
     "threads",
     "hot",
     "list",
+    "cuts",
+    "part_cuts",
 ];
 
 /// The exact solver: `share` of the time for the route master (0.95; root and
@@ -67,6 +69,8 @@ pub(super) const EXACT_KEYS: &[&str] = &[
 /// gap by an integer master (0: no listing below the root); `root`, the share of the
 /// time the root alone may use (its listing and integer master included);
 /// `threads`, the tree nodes solved side by side (0, the default: one per core);
+/// `cuts` and `part_cuts`, the rounds of subset-row cut separation at the
+/// root and in each tree part (0, the default: none);
 /// `hot`, the column generation's master LPs re-solved from the last
 /// basis: `off`, in the tree only (`tree`, the default) or everywhere (`all`).
 pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError> {
@@ -97,6 +101,8 @@ pub(super) fn build_exact(own: &[(String, String)]) -> Result<Built, ParamError>
             "probe" => e.cg.probe = number(key, value, "a whole number of candidates")?,
             "list" => e.cg.part_list = number(key, value, "a whole number of routes")?,
             "threads" => e.cg.threads = number(key, value, "a whole number of threads")?,
+            "cuts" => e.cg.cut_rounds = number(key, value, "a whole number of rounds")?,
+            "part_cuts" => e.cg.part_cuts = number(key, value, "a whole number of rounds")?,
             "hot" => {
                 e.cg.hot = match value.to_ascii_lowercase().as_str() {
                     "off" => Hot::Off,
