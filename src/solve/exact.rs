@@ -30,7 +30,7 @@ pub use cg::{CgOptions, CgOutcome, Hot, root};
 
 use super::mip::{Drive, MipOptions, MipStatus, solve_exact, solve_exact_within};
 use super::tabu::Tabu;
-use super::{Context, ProgressEvent, Solution, Solver, StopRule, bfd};
+use super::{Context, Patience, ProgressEvent, Solution, Solver, StopRule, bfd};
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::Instance;
 
@@ -110,7 +110,13 @@ impl Solver for Exact {
             solver: self.name(),
         });
         let stop = match ctx.time_left() {
-            Some(l) => StopRule::time(l.mul_f64(self.tabu_share.clamp(0.0, 1.0))),
+            // The warm start only bounds the tree: its search stops once
+            // it has stalled (docs/mip.md, "Solver"), whatever the run's
+            // own early stop, and the time it leaves goes to the tree.
+            Some(l) => StopRule {
+                early: Some(Patience::default()),
+                ..StopRule::time(l.mul_f64(self.tabu_share.clamp(0.0, 1.0)))
+            },
             None => StopRule::iterations(self.tabu_iterations),
         };
         let mut tctx =

@@ -24,6 +24,14 @@ use crate::instance::Instance;
 /// Search steps per segment at most when listing a part's gap.
 const PART_LIST_STEPS: u64 = 50_000;
 
+/// Parts solved before the integer master over the pool first runs (then
+/// at three times as many parts each time; runs with a deadline and
+/// threads to spare only).
+const PRIMAL_EVERY: usize = 16;
+
+/// Seconds the integer master over the pool may take at most.
+const PRIMAL_S: f64 = 1.0;
+
 /// A share of a route's LP value below which it counts as zero.
 const EPS: f64 = 1e-6;
 
@@ -147,6 +155,8 @@ pub fn solve(
         child: &child,
         opts,
         cancel,
+        full: &full,
+        root_duals: root.duals.as_ref(),
     };
     if beside {
         let first = tail.map(|t| (t, root.clone()));
@@ -303,6 +313,10 @@ struct Run<'a> {
     child: &'a CgOptions,
     opts: &'a CgOptions,
     cancel: &'a AtomicBool,
+    /// The root's segments as narrowed by its elimination, and its duals:
+    /// what the integer master over the pool is solved over.
+    full: &'a [Segment],
+    root_duals: Option<&'a Duals>,
 }
 
 impl Run<'_> {
@@ -355,6 +369,8 @@ impl Run<'_> {
             busy: 1,
             stop: false,
             closed: None,
+            primal_at: PRIMAL_EVERY,
+            primal_busy: false,
         });
         let freed = Condvar::new();
         let lock = || state.lock().unwrap_or_else(PoisonError::into_inner);
@@ -363,6 +379,22 @@ impl Run<'_> {
             loop {
                 if g.stop || g.tree.solved >= self.opts.max_nodes || self.out_of_time() {
                     break;
+                }
+                if !g.primal_busy && g.tree.solved >= g.primal_at {
+                    g.primal_busy = true;
+                    g.primal_at = g.tree.solved * 3;
+                    let (pool, ub) = (g.tree.pool.clone(), g.tree.ub);
+                    drop(g);
+                    let plan = {
+                        let _on_panic = Failed(&state, &freed);
+                        self.primal(&pool, ub)
+                    };
+                    g = lock();
+                    g.primal_busy = false;
+                    if let Some(plan) = plan {
+                        g.tree.offer(plan);
+                    }
+                    continue;
                 }
                 let Some(open) = g.tree.take() else {
                     if g.busy == 0 {
@@ -430,6 +462,32 @@ impl Run<'_> {
         (shared.tree, shared.closed)
     }
 
+    /// The plan of the integer master over the routes of `pool` that a
+    /// plan better than `ub` may use by the root's duals, solved within
+    /// [`PRIMAL_S`] (a plan only: the routes of the parts found so far
+    /// often hold a better plan than any part's own LP or listing gave).
+    fn primal(&self, pool: &[Arc<Column>], ub: f64) -> Option<(Vec<Stop>, Cost)> {
+        let lay = Layout::new(self.inst, self.full, self.opts.caps);
+        let cols: Vec<Column> = pool
+            .iter()
+            .filter(|c| {
+                self.root_duals
+                    .is_none_or(|d| lay.may_use(self.inst, d, c, ub))
+            })
+            .map(|c| Column::clone(c))
+            .collect();
+        let left = self.child.deadline.map_or(PRIMAL_S, |d| {
+            d.saturating_duration_since(Instant::now()).as_secs_f64()
+        });
+        cg::pool_plan(
+            self.inst,
+            self.full,
+            &cols,
+            self.opts.caps,
+            PRIMAL_S.min(left),
+        )
+    }
+
     /// Solves part `open` from the routes of `pool` that fit it and the
     /// plan `route`, with the best plan's objective `ub`: its outcome and,
     /// unless it closed, its split (with `ub` or the part's own plan,
@@ -491,6 +549,10 @@ struct Shared {
     busy: usize,
     stop: bool,
     closed: Option<CgOutcome>,
+    /// Parts solved at which the integer master over the pool runs next,
+    /// and whether a worker is running it.
+    primal_at: usize,
+    primal_busy: bool,
 }
 
 /// A split: the parts, and the routes found choosing it.
@@ -839,6 +901,46 @@ mod tests {
     /// Two objectives equal within the tests' tolerance.
     fn same(a: f64, b: f64) -> bool {
         (a - b).abs() <= 1e-6 * b.abs().max(1e-3)
+    }
+
+    /// The integer master over a pool of routes (the tree's primal
+    /// heuristic) gives a plan the evaluator finds feasible, scored as the
+    /// evaluator scores its route, and never below the root's bound.
+    #[test]
+    fn the_integer_master_over_the_pool_gives_a_feasible_plan_above_the_bound() {
+        let mut found = 0;
+        for seed in 742..748u64 {
+            let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
+            let warm = bfd::bfd_route(&inst);
+            let cancel = AtomicBool::new(false);
+            let opts = CgOptions {
+                enumerate: 0,
+                max_nodes: 0,
+                ..CgOptions::default()
+            };
+            let segs = segments::segments(&inst);
+            let root = cg::node(&inst, &segs, Vec::new(), &warm, None, &opts, &cancel);
+            let Some(b) = root.bound else {
+                continue;
+            };
+            let Some((route, cost)) = cg::pool_plan(&inst, &segs, &root.pool, true, 60.0) else {
+                continue;
+            };
+            assert!(cost.feasible(), "seed {seed}: an infeasible plan");
+            let f = crate::eval::evaluate(&inst, &route).objective;
+            assert!(
+                same(f, cost.objective),
+                "seed {seed}: {f} vs {}",
+                cost.objective
+            );
+            assert!(
+                cost.objective >= b - 1e-9,
+                "seed {seed}: plan {} below the bound {b}",
+                cost.objective
+            );
+            found += 1;
+        }
+        assert!(found >= 3, "only {found} pools gave a plan");
     }
 
     /// Parts that separate subset-row cuts of their own (each starts

@@ -758,6 +758,22 @@ fn horizons(inst: &Instance, segs: &[Segment], upper: Option<f64>) -> (Vec<Secs>
     (h, capped)
 }
 
+/// The integer master over the routes `cols` of the segments `segs`
+/// (solved within `time_limit` seconds): its plan, when the evaluator
+/// finds it feasible.
+pub(crate) fn pool_plan(
+    inst: &Instance,
+    segs: &[Segment],
+    cols: &[Column],
+    caps: bool,
+    time_limit: f64,
+) -> Option<(Vec<Stop>, Cost)> {
+    let lay = Layout::new(inst, segs, caps);
+    integer_plan(inst, &lay, cols, time_limit, &[])
+        .map(|p| (p.0, p.1))
+        .filter(|p| p.1.feasible())
+}
+
 /// The integer master over the columns: its route and the evaluator's
 /// cost of it (when it uses no artificial column), the master's bound, and
 /// the columns picked.
