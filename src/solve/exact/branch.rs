@@ -877,19 +877,10 @@ mod tests {
                 .iter()
                 .filter(|&&s| s == Start::Relaxed)
                 .count();
-            let b = small.bound.unwrap_or(f64::NEG_INFINITY);
-            assert!(
-                b <= f + 1e-9,
-                "seed {seed}: bound {b} above the optimum {f}"
-            );
-            if small.proven {
-                let got = small.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
-                assert!(same(got, f), "seed {seed}: {got} vs {f}");
-                closed += 1;
-            }
+            closed += usize::from(bounds_and_closes_at(seed, &small, f));
             eprintln!(
-                "seed {seed}: f {f:.6} bound {b:.6} starts {:?} tree {:?}",
-                small.starts, small.tree
+                "seed {seed}: f {f:.6} bound {:?} starts {:?} tree {:?}",
+                small.bound, small.starts, small.tree
             );
         }
         assert!(relaxed > 0, "no segment was priced by the ng-routes");
@@ -901,6 +892,21 @@ mod tests {
     /// Two objectives equal within the tests' tolerance.
     fn same(a: f64, b: f64) -> bool {
         (a - b).abs() <= 1e-6 * b.abs().max(1e-3)
+    }
+
+    /// The tree `out` of the trip of `seed` bounds its optimum `f` from
+    /// below and, where it closed, ends at it; whether it closed.
+    fn bounds_and_closes_at(seed: u64, out: &CgOutcome, f: f64) -> bool {
+        let b = out.bound.unwrap_or(f64::NEG_INFINITY);
+        assert!(
+            b <= f + 1e-9,
+            "seed {seed}: bound {b} above the optimum {f}"
+        );
+        if out.proven {
+            let got = out.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
+            assert!(same(got, f), "seed {seed}: {got} vs {f}");
+        }
+        out.proven
     }
 
     /// The integer master over a pool of routes (the tree's primal
@@ -974,23 +980,10 @@ mod tests {
             };
             assert_eq!(plain.cuts, 0, "seed {seed}: cuts without cut rounds");
             // The bound of a tree stopped early, and of one run to the end.
-            let early = tree(3, 4).bound.unwrap_or(f64::NEG_INFINITY);
-            assert!(
-                early <= f + 1e-9,
-                "seed {seed}: bound {early} after 4 parts above the optimum {f}"
-            );
+            bounds_and_closes_at(seed, &tree(3, 4), f);
             let with = tree(3, 80);
             cuts += with.cuts;
-            let b = with.bound.unwrap_or(f64::NEG_INFINITY);
-            assert!(
-                b <= f + 1e-9,
-                "seed {seed}: bound {b} above the optimum {f}"
-            );
-            if with.proven {
-                let got = with.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
-                assert!(same(got, f), "seed {seed}: {got} vs {f}");
-                compared += 1;
-            }
+            compared += usize::from(bounds_and_closes_at(seed, &with, f));
             eprintln!(
                 "seed {seed}: f {f:.6} parts {} → {} ({} cuts)",
                 plain.tree.0, with.tree.0, with.cuts
@@ -1032,14 +1025,10 @@ mod tests {
             let with = tree(2_000);
             assert_eq!(plain.listed_parts, 0, "seed {seed}: listed without a limit");
             listed += with.listed_parts;
-            let b = with.bound.unwrap_or(f64::NEG_INFINITY);
             assert!(
-                b <= f + 1e-9,
-                "seed {seed}: bound {b} above the optimum {f}"
+                bounds_and_closes_at(seed, &with, f),
+                "seed {seed}: not closed within the parts"
             );
-            assert!(with.proven, "seed {seed}: not closed within the parts");
-            let got = with.plan.as_ref().map_or(f64::INFINITY, |p| p.1.objective);
-            assert!(same(got, f), "seed {seed}: {got} vs {f}");
             compared += 1;
             fewer += usize::from(with.tree.0 < plain.tree.0);
             // A part whose upper bound is above the optimum must find it
