@@ -470,22 +470,11 @@ impl Run<'_> {
         let lay = Layout::new(self.inst, self.full, self.opts.caps);
         let cols: Vec<Column> = pool
             .iter()
-            .filter(|c| {
-                self.root_duals
-                    .is_none_or(|d| lay.may_use(self.inst, d, c, ub))
-            })
+            .filter(|c| lay.may_use(self.inst, self.root_duals, c, ub))
             .map(|c| Column::clone(c))
             .collect();
-        let left = self.child.deadline.map_or(PRIMAL_S, |d| {
-            d.saturating_duration_since(Instant::now()).as_secs_f64()
-        });
-        cg::pool_plan(
-            self.inst,
-            self.full,
-            &cols,
-            self.opts.caps,
-            PRIMAL_S.min(left),
-        )
+        let limit = PRIMAL_S.min(cg::left(self.child));
+        cg::pool_plan(self.inst, &lay, &cols, limit)
     }
 
     /// Solves part `open` from the routes of `pool` that fit it and the
@@ -500,11 +489,7 @@ impl Run<'_> {
         let seed: Vec<Column> = pool
             .iter()
             .filter(|c| column::fits(&open.segs[c.seg], c))
-            .filter(|c| {
-                open.duals
-                    .as_ref()
-                    .is_none_or(|d| lay.may_use(inst, d, c, ub))
-            })
+            .filter(|c| lay.may_use(inst, open.duals.as_deref(), c, ub))
             .map(|c| Column::clone(c))
             .collect();
         let out = cg::node(
@@ -585,7 +570,7 @@ fn usable(
     cols.iter()
         .enumerate()
         .map(|(j, c)| (c, x.get(j).copied().unwrap_or(0.0)))
-        .filter(|&(c, v)| v > EPS || duals.as_ref().is_none_or(|d| lay.may_use(inst, d, c, ub)))
+        .filter(|&(c, v)| v > EPS || lay.may_use(inst, duals.as_ref(), c, ub))
         .map(|(c, v)| (c.clone(), v))
         .unzip()
 }
@@ -850,8 +835,7 @@ mod tests {
         // Trips where the limit stops elementary pricing on some segment and
         // the tree closes within 60 parts.
         for seed in 742..745u64 {
-            let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
-            let warm = bfd::bfd_route(&inst);
+            let (inst, warm) = trip(seed);
             let cancel = AtomicBool::new(false);
             let tree = |max_labels: usize| {
                 let opts = CgOptions {
@@ -863,12 +847,7 @@ mod tests {
                 solve(&inst, &warm, None, &opts, &cancel)
             };
             let full = tree(CgOptions::default().max_labels);
-            let Some(f) = full
-                .plan
-                .as_ref()
-                .filter(|_| full.proven)
-                .map(|p| p.1.objective)
-            else {
+            let Some(f) = proven_at(&full) else {
                 continue;
             };
             let small = tree(LIMIT);
@@ -888,6 +867,21 @@ mod tests {
     }
 
     const LIMIT: usize = 400;
+
+    /// The generated 14-event trip of `seed` and its BFD plan.
+    fn trip(seed: u64) -> (Instance, Vec<Stop>) {
+        let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
+        let warm = bfd::bfd_route(&inst);
+        (inst, warm)
+    }
+
+    /// The optimum a tree proved (`None` where it did not close).
+    fn proven_at(out: &CgOutcome) -> Option<f64> {
+        out.plan
+            .as_ref()
+            .filter(|_| out.proven)
+            .map(|p| p.1.objective)
+    }
 
     /// Two objectives equal within the tests' tolerance.
     fn same(a: f64, b: f64) -> bool {
@@ -916,8 +910,7 @@ mod tests {
     fn the_integer_master_over_the_pool_gives_a_feasible_plan_above_the_bound() {
         let mut found = 0;
         for seed in 742..748u64 {
-            let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
-            let warm = bfd::bfd_route(&inst);
+            let (inst, warm) = trip(seed);
             let cancel = AtomicBool::new(false);
             let opts = CgOptions {
                 enumerate: 0,
@@ -929,7 +922,8 @@ mod tests {
             let Some(b) = root.bound else {
                 continue;
             };
-            let Some((route, cost)) = cg::pool_plan(&inst, &segs, &root.pool, true, 60.0) else {
+            let lay = Layout::new(&inst, &segs, true);
+            let Some((route, cost)) = cg::pool_plan(&inst, &lay, &root.pool, 60.0) else {
                 continue;
             };
             assert!(cost.feasible(), "seed {seed}: an infeasible plan");
@@ -956,8 +950,7 @@ mod tests {
     fn parts_with_subset_row_cuts_keep_the_optimum_and_the_bound() {
         let (mut cuts, mut compared) = (0, 0);
         for seed in 724..741u64 {
-            let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
-            let warm = bfd::bfd_route(&inst);
+            let (inst, warm) = trip(seed);
             let cancel = AtomicBool::new(false);
             let tree = |part_cuts: usize, max_nodes: usize| {
                 let opts = CgOptions {
@@ -970,12 +963,7 @@ mod tests {
                 solve(&inst, &warm, None, &opts, &cancel)
             };
             let plain = tree(0, 80);
-            let Some(f) = plain
-                .plan
-                .as_ref()
-                .filter(|_| plain.proven && plain.tree.0 > 0)
-                .map(|p| p.1.objective)
-            else {
+            let Some(f) = proven_at(&plain).filter(|_| plain.tree.0 > 0) else {
                 continue;
             };
             assert_eq!(plain.cuts, 0, "seed {seed}: cuts without cut rounds");
@@ -1001,8 +989,7 @@ mod tests {
     fn parts_decided_by_listing_their_gap_keep_the_optimum_and_the_bound() {
         let (mut listed, mut fewer, mut compared, mut found) = (0, 0, 0, 0);
         for seed in 742..750u64 {
-            let inst = prepare(&generate(&GenParams::new(14, 0, seed))).expect("compiles");
-            let warm = bfd::bfd_route(&inst);
+            let (inst, warm) = trip(seed);
             let cancel = AtomicBool::new(false);
             let tree = |part_list: usize| {
                 let opts = CgOptions {
@@ -1014,12 +1001,7 @@ mod tests {
                 solve(&inst, &warm, None, &opts, &cancel)
             };
             let plain = tree(0);
-            let Some(f) = plain
-                .plan
-                .as_ref()
-                .filter(|_| plain.proven && plain.tree.0 > 0)
-                .map(|p| p.1.objective)
-            else {
+            let Some(f) = proven_at(&plain).filter(|_| plain.tree.0 > 0) else {
                 continue;
             };
             let with = tree(2_000);

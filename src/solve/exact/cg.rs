@@ -491,7 +491,7 @@ pub(crate) fn columns<'a>(
 }
 
 /// Seconds left before `opts.deadline` (a large number without one).
-fn left(opts: &CgOptions) -> f64 {
+pub(crate) fn left(opts: &CgOptions) -> f64 {
     opts.deadline.map_or(1e9, |d| {
         d.saturating_duration_since(Instant::now()).as_secs_f64()
     })
@@ -758,18 +758,16 @@ fn horizons(inst: &Instance, segs: &[Segment], upper: Option<f64>) -> (Vec<Secs>
     (h, capped)
 }
 
-/// The integer master over the routes `cols` of the segments `segs`
-/// (solved within `time_limit` seconds): its plan, when the evaluator
-/// finds it feasible.
+/// The integer master of layout `lay` over the routes `cols` (solved
+/// within `time_limit` seconds): its plan, when the evaluator finds it
+/// feasible.
 pub(crate) fn pool_plan(
     inst: &Instance,
-    segs: &[Segment],
+    lay: &Layout,
     cols: &[Column],
-    caps: bool,
     time_limit: f64,
 ) -> Option<(Vec<Stop>, Cost)> {
-    let lay = Layout::new(inst, segs, caps);
-    integer_plan(inst, &lay, cols, time_limit, &[])
+    integer_plan(inst, lay, cols, time_limit, &[])
         .map(|p| (p.0, p.1))
         .filter(|p| p.1.feasible())
 }

@@ -153,10 +153,10 @@ impl Layout {
 
     /// Whether a plan of f at most `ub` can use column `c`: a plan through
     /// it is bounded by the Lagrangian bound of `d` with `c`'s reduced cost
-    /// in place of its segment's least one.
-    pub fn may_use(&self, inst: &Instance, d: &Duals, c: &Column, ub: f64) -> bool {
+    /// in place of its segment's least one (without duals, any column may).
+    pub fn may_use(&self, inst: &Instance, d: Option<&Duals>, c: &Column, ub: f64) -> bool {
         let tol = 1e-9 * ub.abs().max(1.0);
-        d.bound - d.mins[c.seg] + self.reduced(inst, c, &d.y) <= ub + tol
+        d.is_none_or(|d| d.bound - d.mins[c.seg] + self.reduced(inst, c, &d.y) <= ub + tol)
     }
 
     /// Adds the subset-row cut over the events of `set`.
