@@ -26,6 +26,14 @@ const LIST_ATTEMPTS: usize = 3;
 /// The whole memory is tried first with this fraction of the label limit.
 const FULL_MEMORY_SHARE: usize = 10;
 
+/// The ng neighbourhood sizes of the bound of a segment whose pricing
+/// stopped at the label limit ([`enumerate::ng_least`]), the larger first
+/// (tighter; the smaller where it holds too many partial routes).
+const NG_BOUND: [usize; 2] = [12, 8];
+
+/// Partial routes that bound's pass files at most.
+const NG_STATES: usize = 2_000_000;
+
 /// An exact round prices a segment whose last exact call took more labels
 /// than this heuristically once another segment found columns.
 const DEFER_LABELS: usize = 5_000;
@@ -107,6 +115,8 @@ pub(crate) fn columns<'a>(
     // one would price the segment again to the same end).
     let ng_small = (opts.ng_fallback > 0 && opts.ng_fallback < opts.ng)
         .then(|| neighbourhoods(inst, opts.ng_fallback));
+    // The memory of the ng-route bound of a segment whose pricing stopped.
+    let ng_dp: Vec<Vec<u128>> = NG_BOUND.iter().map(|&k| neighbourhoods(inst, k)).collect();
     let (horizons, capped) = horizons(inst, segs, upper);
     let mut cols: Vec<Column> = Vec::new();
     let mut seen: HashSet<column::Key> = HashSet::new();
@@ -347,10 +357,15 @@ pub(crate) fn columns<'a>(
         let mut bounded = true;
         for &s in &inexact {
             lbs[s] = relax(s);
-            match (&lbs[s], floor[s]) {
-                (Some(b), f) => mins[s] = f.map_or(b.least, |f| f.max(b.least)),
-                (None, Some(f)) => mins[s] = f,
-                (None, None) => bounded = false,
+            let p = lay.prices(inst, segs, s, y);
+            let limits = (NG_STATES, opts.deadline);
+            let ng_bound = ng_dp
+                .iter()
+                .find_map(|ng| enumerate::ng_least(inst, &work[s], &p, horizons[s], ng, limits));
+            let known = [lbs[s].as_ref().map(|b| b.least), floor[s], ng_bound];
+            match known.into_iter().flatten().reduce(f64::max) {
+                Some(m) => mins[s] = m,
+                None => bounded = false,
             }
         }
         let l = lay.lagrangian(inst, y, &mins);

@@ -444,6 +444,89 @@ pub(crate) fn node_bounds(
     })
 }
 
+/// A lower bound on the reduced cost of every route of `seg` by ng-routes
+/// on its time grid: a forward pass over (node, bucket) like
+/// [`node_bounds`]'s (times rounded down to the bucket's start), where
+/// each partial route also carries its ng memory (`ng`: each event's
+/// neighbourhood) and may not visit an event it remembers. Every
+/// elementary route is an ng-route, so the least over them bounds the
+/// segment where labelling stopped at its limit; unlike the completion
+/// bound it does not let a route come back to an event of its
+/// neighbourhood. `None` when the span is too long, the pass holds more
+/// than `max_states` partial routes or the deadline passes.
+pub(crate) fn ng_least(
+    inst: &Instance,
+    seg: &Segment,
+    p: &Prices,
+    horizon: Secs,
+    ng: &[u128],
+    (max_states, deadline): (usize, Option<Instant>),
+) -> Option<f64> {
+    let cx = Ctx::new(inst, seg, p, horizon, deadline);
+    let (t0, bucket, nb) = grid(&cx)?;
+    let at = |g: Secs| (((g - t0) / bucket).max(0) as usize).min(nb);
+    let n = seg.nodes.len();
+    // Per (node, bucket): the memories of partial routes leaving there
+    // and the least cost of each, none dominated by another (a subset of
+    // its memory at no more cost).
+    let mut states: Vec<Vec<Vec<(u128, f64)>>> = vec![vec![Vec::new(); nb + 1]; n];
+    // Partial routes filed so far.
+    let mut held = 0usize;
+    let offer = |v: &mut Vec<(u128, f64)>, m: u128, c: f64| {
+        if v.iter().any(|&(m2, c2)| m2 & !m == 0 && c2 <= c) {
+            return 0;
+        }
+        v.retain(|&(m2, c2)| !(m & !m2 == 0 && c <= c2));
+        v.push((m, c));
+        1
+    };
+    let mut least = f64::INFINITY;
+    for (k, x) in seg.entries.iter().enumerate() {
+        let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
+        cx.close(x.loc, x.depart, None, |rc, _| least = least.min(c0 + rc));
+        for j in 0..n {
+            let e = seg.nodes[j].0;
+            cx.visits(x.loc, x.depart, j, |g, c| {
+                held += offer(&mut states[j][at(g)], 1u128 << e, c0 + c);
+            });
+        }
+    }
+    let steps: Vec<Vec<Step>> = (0..n)
+        .map(|j| cx.steps(seg.nodes[j].1, Some(seg.nodes[j].0)))
+        .collect();
+    for b in 0..=nb {
+        if held > max_states || deadline.is_some_and(|d| Instant::now() >= d) {
+            return None;
+        }
+        let t = t0 + b as Secs * bucket;
+        for j in 0..n {
+            let here = std::mem::take(&mut states[j][b]);
+            let Some(cheapest) = here.iter().map(|x| x.1).reduce(f64::min) else {
+                continue;
+            };
+            cx.close(seg.nodes[j].1, t, None, |rc, _| {
+                least = least.min(cheapest + rc);
+            });
+            if b == nb {
+                continue;
+            }
+            for st in &steps[j] {
+                let e = st.visit.ev;
+                let Some((g, c)) = cx.take(st, t) else {
+                    continue;
+                };
+                let (k, gb) = (st.visit.node, at(g).max(b + 1));
+                for &(m, f) in &here {
+                    if m >> e & 1 == 0 {
+                        held += offer(&mut states[k][gb], (m & ng[e]) | (1u128 << e), f + c);
+                    }
+                }
+            }
+        }
+    }
+    Some(least)
+}
+
 #[allow(clippy::too_many_arguments)]
 fn dfs(
     cx: &Ctx,
@@ -625,5 +708,58 @@ mod tests {
         }
         assert!(checked >= 100, "{checked} checked");
         assert!(raised > 0, "the 2-cycles never mattered");
+    }
+
+    /// The ng-route bound never exceeds the least elementary route, with a
+    /// small memory or the whole one; with the whole memory it is never
+    /// below the node bounds' least route (the same time grid, and every
+    /// elementary route is free of 2-cycles) and somewhere above it.
+    #[test]
+    fn the_ng_route_bound_is_below_every_elementary_route() {
+        use crate::solve::exact::pricing::neighbourhoods;
+        let (mut checked, mut raised) = (0, 0);
+        for seed in 0..8u64 {
+            let inst = prepare(&generate(&GenParams::new(8, 0, 760 + seed))).expect("compiles");
+            let (small, whole) = (neighbourhoods(&inst, 2), neighbourhoods(&inst, 128));
+            for seg in segments::segments(&inst) {
+                if seg.nodes.is_empty() || seg.nodes.len() > 9 {
+                    continue;
+                }
+                let p = Prices {
+                    per_km: 0.002,
+                    per_visit: (0..inst.n())
+                        .map(|e| -0.05 - 0.01 * (e % 5) as f64)
+                        .collect(),
+                    ..Prices::default()
+                };
+                let cx = Ctx::new(&inst, &seg, &p, NEVER_AFTER, None);
+                let mut route = f64::INFINITY;
+                for x in &seg.entries {
+                    cx.close(x.loc, x.depart, None, |rc, _| route = route.min(rc));
+                    for (j, &(ej, _)) in seg.nodes.iter().enumerate() {
+                        cx.visits(x.loc, x.depart, j, |g, c| {
+                            route = route.min(c + least(&cx, j, g, 1 << ej));
+                        });
+                    }
+                }
+                let limits = (1_000_000, None);
+                let ng = |ng: &[u128]| ng_least(&inst, &seg, &p, NEVER_AFTER, ng, limits);
+                let (Some(loose), Some(tight)) = (ng(&small), ng(&whole)) else {
+                    continue;
+                };
+                let nodes = node_bounds(&inst, &seg, &p, NEVER_AFTER, None, None).expect("a grid");
+                assert!(loose <= route + 1e-9, "seed {seed}: {loose} above {route}");
+                assert!(tight <= route + 1e-9, "seed {seed}: {tight} above {route}");
+                assert!(
+                    tight >= nodes.least - 1e-9,
+                    "seed {seed}: {tight} below the node bounds' {}",
+                    nodes.least
+                );
+                checked += 1;
+                raised += usize::from(tight > nodes.least + 1e-9);
+            }
+        }
+        assert!(checked >= 10, "{checked} checked");
+        assert!(raised > 0, "the memory never mattered");
     }
 }

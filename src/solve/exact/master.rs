@@ -20,7 +20,7 @@
 //! gain is at least the true gain), so its LP — and the Lagrangian bound
 //! computed from any duals of the right sign — is a lower bound on f.
 
-use highs::{Col, ColProblem, HighsModelStatus, Row, Sense};
+use highs::{Col, ColProblem, HighsModelStatus, HighsSolutionStatus, Row, Sense};
 
 use super::column::Column;
 use super::options::Duals;
@@ -297,7 +297,14 @@ pub(crate) fn solve(
         m.set_option("mip_rel_gap", 1e-9);
     }
     let solved = m.try_solve().ok()?;
-    if solved.status() != HighsModelStatus::Optimal {
+    // An integer master stopped at its time limit still gives its best
+    // plan, with HiGHS's bound as its value (a lower bound either way).
+    let stopped = matches!(
+        solved.status(),
+        HighsModelStatus::ReachedTimeLimit | HighsModelStatus::ReachedInterrupt
+    );
+    let has_plan = solved.primal_solution_status() == HighsSolutionStatus::Feasible;
+    if solved.status() != HighsModelStatus::Optimal && !(integer && stopped && has_plan) {
         return None;
     }
     let sol = solved.get_solution();
@@ -306,6 +313,8 @@ pub(crate) fn solve(
     let value = if integer {
         solved
             .double_info_value(c"mip_dual_bound")
+            .ok()
+            .filter(|b| b.is_finite())
             .unwrap_or(f64::NEG_INFINITY)
             .min(solved.objective_value())
     } else {
