@@ -88,7 +88,10 @@ pub struct HybridParams {
     pub alns_share: f64,
     /// Anytime: the heuristic phases after ALNS, in order.
     pub polish: Polish,
-    /// Anytime: the MIP runs on trips of at most this many events.
+    /// Anytime: the proof phase runs on trips of at most this many events
+    /// (with a time limit; 60: at 30, 45 and 60 events `exact` in the
+    /// second half of 15 s ended as good as or better than the heuristics
+    /// alone on 28 of 30 bench trips, with a bound, docs/decisions.md).
     pub mip_max_events: usize,
     /// Anytime: share of the whole budget the MIP gets.
     pub mip_share: f64,
@@ -102,7 +105,7 @@ impl Default for HybridParams {
             aco_min_iterations: 200,
             alns_share: 0.6,
             polish: Polish::default(),
-            mip_max_events: 20,
+            mip_max_events: 60,
             mip_share: 0.5,
         }
     }

@@ -625,6 +625,31 @@ mod tests {
         best
     }
 
+    /// The least elementary route of the segment, by trying them all.
+    fn least_route(cx: &Ctx) -> f64 {
+        let mut route = f64::INFINITY;
+        for x in &cx.seg.entries {
+            cx.close(x.loc, x.depart, None, |rc, _| route = route.min(rc));
+            for (j, &(ej, _)) in cx.seg.nodes.iter().enumerate() {
+                cx.visits(x.loc, x.depart, j, |g, c| {
+                    route = route.min(c + least(cx, j, g, 1 << ej));
+                });
+            }
+        }
+        route
+    }
+
+    /// Prices that pay for every visit (so that coming back would pay again).
+    fn paying(inst: &Instance) -> Prices {
+        Prices {
+            per_km: 0.002,
+            per_visit: (0..inst.n())
+                .map(|e| -0.05 - 0.01 * (e % 5) as f64)
+                .collect(),
+            ..Prices::default()
+        }
+    }
+
     /// With every visit paid for (so that coming back would pay again),
     /// the completion bound never exceeds the least elementary completion,
     /// nor the node bounds' least route the least elementary route, and
@@ -638,28 +663,14 @@ mod tests {
                 if seg.nodes.is_empty() || seg.nodes.len() > 9 {
                     continue;
                 }
-                let p = Prices {
-                    per_km: 0.002,
-                    per_visit: (0..inst.n())
-                        .map(|e| -0.05 - 0.01 * (e % 5) as f64)
-                        .collect(),
-                    ..Prices::default()
-                };
+                let p = paying(&inst);
                 let cx = Ctx::new(&inst, &seg, &p, NEVER_AFTER, None);
                 let Some((t0, bucket, nb)) = grid(&cx) else {
                     continue;
                 };
                 let comp = completion(&cx, (t0, bucket, nb));
                 // The least route of the segment, and the node bounds' one.
-                let mut route = f64::INFINITY;
-                for x in &seg.entries {
-                    cx.close(x.loc, x.depart, None, |rc, _| route = route.min(rc));
-                    for (j, &(ej, _)) in seg.nodes.iter().enumerate() {
-                        cx.visits(x.loc, x.depart, j, |g, c| {
-                            route = route.min(c + least(&cx, j, g, 1 << ej));
-                        });
-                    }
-                }
+                let route = least_route(&cx);
                 let bounds =
                     node_bounds(&inst, &seg, &p, NEVER_AFTER, None, Some(&comp)).expect("a grid");
                 assert!(
@@ -725,23 +736,9 @@ mod tests {
                 if seg.nodes.is_empty() || seg.nodes.len() > 9 {
                     continue;
                 }
-                let p = Prices {
-                    per_km: 0.002,
-                    per_visit: (0..inst.n())
-                        .map(|e| -0.05 - 0.01 * (e % 5) as f64)
-                        .collect(),
-                    ..Prices::default()
-                };
+                let p = paying(&inst);
                 let cx = Ctx::new(&inst, &seg, &p, NEVER_AFTER, None);
-                let mut route = f64::INFINITY;
-                for x in &seg.entries {
-                    cx.close(x.loc, x.depart, None, |rc, _| route = route.min(rc));
-                    for (j, &(ej, _)) in seg.nodes.iter().enumerate() {
-                        cx.visits(x.loc, x.depart, j, |g, c| {
-                            route = route.min(c + least(&cx, j, g, 1 << ej));
-                        });
-                    }
-                }
+                let route = least_route(&cx);
                 let limits = (1_000_000, None);
                 let ng = |ng: &[u128]| ng_least(&inst, &seg, &p, NEVER_AFTER, ng, limits);
                 let (Some(loose), Some(tight)) = (ng(&small), ng(&whole)) else {
