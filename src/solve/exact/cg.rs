@@ -2,6 +2,7 @@
 //! segment, and the best Lagrangian bound seen (valid at every round whose
 //! pricing ran to the end, not only at convergence).
 
+use std::cell::OnceCell;
 use std::collections::HashSet;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -12,7 +13,7 @@ use super::enumerate;
 use super::master::{self, Layout};
 use super::options::Duals;
 pub use super::options::{CgOptions, CgOutcome, Hot};
-use super::pricing::{self, neighbourhoods};
+use super::pricing::{self, Prices, neighbourhoods};
 use super::segments::{self, Segment, Start};
 use crate::eval::{Cost, Stop, evaluate};
 use crate::instance::{Instance, NEVER_AFTER, Secs};
@@ -115,8 +116,9 @@ pub(crate) fn columns<'a>(
     // one would price the segment again to the same end).
     let ng_small = (opts.ng_fallback > 0 && opts.ng_fallback < opts.ng)
         .then(|| neighbourhoods(inst, opts.ng_fallback));
-    // The memory of the ng-route bound of a segment whose pricing stopped.
-    let ng_dp: Vec<Vec<u128>> = NG_BOUND.iter().map(|&k| neighbourhoods(inst, k)).collect();
+    // The memories of the ng-route bound of a segment whose pricing
+    // stopped, made the first time one does (most nodes never need them).
+    let ng_dp: OnceCell<Vec<Vec<u128>>> = OnceCell::new();
     let (horizons, capped) = horizons(inst, segs, upper);
     let mut cols: Vec<Column> = Vec::new();
     let mut seen: HashSet<column::Key> = HashSet::new();
@@ -348,17 +350,19 @@ pub(crate) fn columns<'a>(
         // Segments whose pricing stopped take the relaxation's bound.
         let t = Instant::now();
         let y = &lp.duals;
-        let relax = |s: usize| {
-            let p = lay.prices(inst, segs, s, y);
+        let prices = |s: usize| lay.prices(inst, segs, s, y);
+        let relax = |s: usize, p: &Prices| {
             let known = comps[s].as_ref();
-            enumerate::node_bounds(inst, &work[s], &p, horizons[s], opts.deadline, known)
+            enumerate::node_bounds(inst, &work[s], p, horizons[s], opts.deadline, known)
         };
         let mut lbs: Vec<Option<enumerate::Bounds>> = vec![None; segs.len()];
         let mut bounded = true;
         for &s in &inexact {
-            lbs[s] = relax(s);
-            let p = lay.prices(inst, segs, s, y);
+            let p = prices(s);
+            lbs[s] = relax(s, &p);
             let limits = (NG_STATES, opts.deadline);
+            let ng_dp =
+                ng_dp.get_or_init(|| NG_BOUND.iter().map(|&k| neighbourhoods(inst, k)).collect());
             let ng_bound = ng_dp
                 .iter()
                 .find_map(|ng| enumerate::ng_least(inst, &work[s], &p, horizons[s], ng, limits));
@@ -387,7 +391,7 @@ pub(crate) fn columns<'a>(
             if let Some(u) = upper {
                 for s in 0..segs.len() {
                     if lbs[s].is_none() {
-                        lbs[s] = relax(s);
+                        lbs[s] = relax(s, &prices(s));
                     }
                 }
                 for s in 0..segs.len() {
