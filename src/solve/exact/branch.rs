@@ -949,7 +949,7 @@ mod tests {
     #[test]
     fn parts_with_subset_row_cuts_keep_the_optimum_and_the_bound() {
         let (mut cuts, mut compared) = (0, 0);
-        for seed in 724..741u64 {
+        for seed in 741..761u64 {
             let (inst, warm) = trip(seed);
             let cancel = AtomicBool::new(false);
             let tree = |part_cuts: usize, max_nodes: usize| {

@@ -4,11 +4,13 @@
 //! *potential*: the charger's rate (before any curve, an upper bound) times
 //! the plugged time, at most `k_max − k_min`, which is never less than the
 //! true gain of a plan that keeps the reserve. A route also carries its
-//! *cap*: the range it leaves its closer with from its last charging stop
-//! on, as if that stop filled the battery (each stop's potential gain
-//! capped at `k_max`); `k_max` for a route that does not charge. It is an
-//! upper bound on the range the route leaves with from any entry (the true
-//! range is monotone in the entry range), which the master's cap rows use.
+//! *cap*: the range it leaves its closer with from a full battery at its
+//! entry, each stop's potential gain capped at `k_max` — from its last
+//! charging stop on, as if that stop filled the battery; `k_max` less what
+//! it drives for a route that does not charge. It is an upper bound on the
+//! range the route leaves with from any entry (the true range is monotone
+//! in the entry range, which is at most `k_max`), which the master's cap
+//! rows use.
 
 use super::segments::{Segment, exit_of, latest_arrival};
 use crate::eval::Stop;
@@ -31,8 +33,8 @@ pub(crate) struct Column {
     pub gain_pre: f64,
     /// Potential gain at the closer, km.
     pub gain_close: f64,
-    /// Range on leaving the closer (the end: on arrival) from an unbounded
-    /// entry range, potential gains capped at `k_max`; at most `k_max`, km.
+    /// Range on leaving the closer (the end: on arrival) from a full
+    /// battery at the entry, potential gains capped at `k_max`; km.
     pub cap: f64,
     /// Its share of f without the charge term: distance, the day's time
     /// when it closes a day, ε per charge.
@@ -189,10 +191,9 @@ pub(crate) fn close_step(
 }
 
 /// The cap after driving `km` and then (if `gain` > 0) charging `gain`
-/// potential km: `min(b − factor·km + gain, k_max)`, from `b` = +∞ before
-/// the first charge (a route's cap is this, at most `k_max`, at the
-/// closer). Monotone and 1-Lipschitz in finite `b`, which pricing's
-/// dominance relies on.
+/// potential km: `min(b − factor·km + gain, k_max)`, from `b` = `k_max` at
+/// the entry (a route's cap is this, at most `k_max`, at the closer).
+/// Monotone and 1-Lipschitz in `b`, which pricing's dominance relies on.
 #[inline]
 pub(crate) fn cap_step(inst: &Instance, b: f64, km: f64, gain: f64) -> f64 {
     let b = b - inst.factor * km;
@@ -229,7 +230,7 @@ pub(crate) fn build(
     let (mut t, mut at) = (x.depart, x.loc);
     let w = &inst.weights;
     let (mut km, mut gain_pre, mut charges) = (0.0, 0.0, 0u32);
-    let mut cap = f64::INFINITY;
+    let mut cap = inst.kmax;
     for st in flex {
         let (e, l) = (st.ev as usize, st.loc as usize);
         if inst.windows.get(e)?.kind != Kind::Flexible || !inst.events[e].cands.contains(&l) {

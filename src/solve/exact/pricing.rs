@@ -317,17 +317,8 @@ pub(crate) fn price(
     let closer_exits = seg.closer.map(|ev| exits(inst, ev));
     let eps = inst.weights.epsilon;
     let pen = -p.per_cap.min(0.0);
-    // The reward a label of cap `b` can still earn over one of cap `a` (≥ 0;
-    // +∞ before its first charge: then its final cap may be any higher).
-    let slack = |b: f64, a: f64| {
-        if pen == 0.0 || b <= a {
-            0.0
-        } else if b.is_infinite() {
-            f64::INFINITY
-        } else {
-            pen * (b - a)
-        }
-    };
+    // The reward a label of cap `b` can still earn over one of cap `a` (≥ 0).
+    let slack = |b: f64, a: f64| if b <= a { 0.0 } else { pen * (b - a) };
     let sr = CutBits::new(inst, p);
     let owed = |bits: u128| sr.owed(bits);
     // Completes the partial route ending at `loc` (time t, cost c, cap b).
@@ -478,7 +469,7 @@ pub(crate) fn price(
     };
     for (k, x) in seg.entries.iter().enumerate() {
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
-        let cap = f64::INFINITY;
+        let cap = inst.kmax;
         complete(&arena, ROOT, x.loc, x.depart, (c0, cap), k as u16);
         if !extend(
             &mut arena,
