@@ -190,9 +190,17 @@ pub(crate) fn close_step(
     ok.then_some((a, km, gain))
 }
 
+/// The cap a route starts from at its entry: a full battery (no entry
+/// range is more), so a route that does not charge ends at `k_max` less
+/// what it drives.
+#[inline]
+pub(crate) fn entry_cap(inst: &Instance) -> f64 {
+    inst.kmax
+}
+
 /// The cap after driving `km` and then (if `gain` > 0) charging `gain`
-/// potential km: `min(b − factor·km + gain, k_max)`, from `b` = `k_max` at
-/// the entry (a route's cap is this, at most `k_max`, at the closer).
+/// potential km: `min(b − factor·km + gain, k_max)`, from [`entry_cap`]
+/// (a route's cap is this, at most `k_max`, at the closer).
 /// Monotone and 1-Lipschitz in `b`, which pricing's dominance relies on.
 #[inline]
 pub(crate) fn cap_step(inst: &Instance, b: f64, km: f64, gain: f64) -> f64 {
@@ -230,7 +238,7 @@ pub(crate) fn build(
     let (mut t, mut at) = (x.depart, x.loc);
     let w = &inst.weights;
     let (mut km, mut gain_pre, mut charges) = (0.0, 0.0, 0u32);
-    let mut cap = inst.kmax;
+    let mut cap = entry_cap(inst);
     for st in flex {
         let (e, l) = (st.ev as usize, st.loc as usize);
         if inst.windows.get(e)?.kind != Kind::Flexible || !inst.events[e].cands.contains(&l) {

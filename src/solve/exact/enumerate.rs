@@ -213,7 +213,7 @@ pub(crate) fn routes(
     let mut path: Vec<Stop> = Vec::new();
     for (k, x) in seg.entries.iter().enumerate() {
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
-        let at = (x.loc, x.depart, c0, inst.kmax);
+        let at = (x.loc, x.depart, c0, column::entry_cap(inst));
         let ok = dfs(
             &cx,
             &comp,

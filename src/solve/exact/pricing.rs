@@ -19,7 +19,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use super::column::{Visit, cap_step, close_step, time_cost, visits_from};
+use super::column::{Visit, cap_step, close_step, entry_cap, time_cost, visits_from};
 use super::enumerate::Completion;
 use super::segments::{Segment, exits, latest_arrival};
 use crate::eval::Stop;
@@ -318,7 +318,7 @@ pub(crate) fn price(
     let eps = inst.weights.epsilon;
     let pen = -p.per_cap.min(0.0);
     // The reward a label of cap `b` can still earn over one of cap `a` (≥ 0).
-    let slack = |b: f64, a: f64| if b <= a { 0.0 } else { pen * (b - a) };
+    let slack = |b: f64, a: f64| pen * (b - a).max(0.0);
     let sr = CutBits::new(inst, p);
     let owed = |bits: u128| sr.owed(bits);
     // Completes the partial route ending at `loc` (time t, cost c, cap b).
@@ -469,7 +469,7 @@ pub(crate) fn price(
     };
     for (k, x) in seg.entries.iter().enumerate() {
         let c0 = p.per_entry.get(k).copied().unwrap_or(0.0);
-        let cap = inst.kmax;
+        let cap = entry_cap(inst);
         complete(&arena, ROOT, x.loc, x.depart, (c0, cap), k as u16);
         if !extend(
             &mut arena,
