@@ -24,6 +24,10 @@ use crate::instance::Instance;
 /// Search steps per segment at most when listing a part's gap.
 const PART_LIST_STEPS: u64 = 50_000;
 
+/// The parts' listings that may not fit per one that fits (and before the
+/// first), after which the parts stop listing ([`Tree::lists`]).
+const LIST_MISSES: usize = 8;
+
 /// Parts solved before the integer master over the pool first runs (then
 /// at three times as many parts each time; runs with a deadline and
 /// threads to spare only).
@@ -130,19 +134,7 @@ pub fn solve(
         deadline,
         ..*opts
     };
-    let mut tree = Tree {
-        heap: BinaryHeap::new(),
-        order: 0,
-        stuck: Vec::new(),
-        pool: Vec::new(),
-        seen: HashSet::new(),
-        best,
-        ub,
-        solved: 0,
-        labels: 0,
-        listed: 0,
-        cuts: 0,
-    };
+    let mut tree = Tree::new(best, ub);
     let pool = std::mem::take(&mut root.pool);
     let (cols, x) = usable(inst, &full, (&pool, &root.x, &root.duals), ub, opts);
     tree.add(pool);
@@ -211,8 +203,9 @@ struct Tree {
     /// Parts taken to be solved.
     solved: usize,
     labels: usize,
-    /// Parts whose gap was listed whole.
+    /// Parts whose gap was listed whole, and those whose listing did not fit.
     listed: usize,
+    unlisted: usize,
     /// Subset-row cuts the parts added.
     cuts: usize,
 }
@@ -222,6 +215,25 @@ struct Tree {
 type Solved = (CgOutcome, Option<(Vec<Vec<Segment>>, Vec<Column>)>);
 
 impl Tree {
+    /// A tree with nothing open yet, the best plan `best` and the objective
+    /// `ub` that bounds it.
+    fn new(best: Option<(Vec<Stop>, Cost)>, ub: f64) -> Tree {
+        Tree {
+            heap: BinaryHeap::new(),
+            order: 0,
+            stuck: Vec::new(),
+            pool: Vec::new(),
+            seen: HashSet::new(),
+            best,
+            ub,
+            solved: 0,
+            labels: 0,
+            listed: 0,
+            unlisted: 0,
+            cuts: 0,
+        }
+    }
+
     /// Adds the routes not in the pool yet.
     fn add(&mut self, cols: Vec<Column>) {
         for c in cols {
@@ -271,6 +283,15 @@ impl Tree {
         }
     }
 
+    /// Whether the next part lists its gap: while the parts' listings
+    /// fit often enough to pay for those that do not (each of those costs
+    /// its search steps for nothing: on the 45-event trips of seeds
+    /// 1045002 and 1045004 none of 312 and 52 parts' listings fit, and
+    /// they took a quarter and an eighth of the tree's time).
+    fn lists(&self) -> bool {
+        self.unlisted < LIST_MISSES * (1 + self.listed)
+    }
+
     /// The open part of the least bound that the best plan does not close.
     fn take(&mut self) -> Option<Open> {
         while let Some(open) = self.heap.pop() {
@@ -288,6 +309,7 @@ impl Tree {
     fn file(&mut self, open: Open, (mut out, children): Solved, out_of_time: bool) {
         self.labels += out.labels;
         self.listed += usize::from(out.enumerated > 0);
+        self.unlisted += usize::from(out.unlisted);
         self.cuts += out.cuts;
         if let Some(plan) = out.plan.take() {
             self.offer(plan);
@@ -342,7 +364,9 @@ impl Run<'_> {
             }
             let (route, ub) = (tree.route(self.warm), tree.ub);
             let pool = &tree.pool;
-            let outcomes = super::side_by_side(&batch, |open| self.part(open, pool, &route, ub));
+            let list = tree.lists();
+            let outcomes =
+                super::side_by_side(&batch, |open| self.part(open, pool, &route, ub, list));
             for (open, solved) in batch.into_iter().zip(outcomes) {
                 tree.file(open, solved, self.out_of_time());
             }
@@ -405,10 +429,11 @@ impl Run<'_> {
                 };
                 g.busy += 1;
                 let (pool, route, ub) = (g.tree.pool.clone(), g.tree.route(self.warm), g.tree.ub);
+                let list = g.tree.lists();
                 drop(g);
                 let solved = {
                     let _on_panic = Failed(&state, &freed);
-                    self.part(&open, &pool, &route, ub)
+                    self.part(&open, &pool, &route, ub, list)
                 };
                 g = lock();
                 g.busy -= 1;
@@ -421,7 +446,7 @@ impl Run<'_> {
         let close = |(tail, out): (cg::Tail, CgOutcome)| {
             let closed = {
                 let _on_panic = Failed(&state, &freed);
-                tail.close(out)
+                tail.close_telling(out, |plan| lock().tree.offer(plan.clone()))
             };
             let mut g = lock();
             if let Some(plan) = closed.plan.clone() {
@@ -480,9 +505,22 @@ impl Run<'_> {
     /// Solves part `open` from the routes of `pool` that fit it and the
     /// plan `route`, with the best plan's objective `ub`: its outcome and,
     /// unless it closed, its split (with `ub` or the part's own plan,
-    /// whichever is better).
-    fn part(&self, open: &Open, pool: &[Arc<Column>], route: &[Stop], ub: f64) -> Solved {
+    /// whichever is better); its gap is listed only if `list`
+    /// ([`Tree::lists`]).
+    fn part(
+        &self,
+        open: &Open,
+        pool: &[Arc<Column>],
+        route: &[Stop],
+        ub: f64,
+        list: bool,
+    ) -> Solved {
         let (inst, opts) = (self.inst, self.opts);
+        let unlisted = CgOptions {
+            enumerate: 0,
+            ..*self.child
+        };
+        let child = if list { self.child } else { &unlisted };
         // The routes of the pool that fit the part and that a plan better
         // than `ub` may use by the parent's duals.
         let lay = Layout::new(inst, &open.segs, opts.caps);
@@ -492,15 +530,7 @@ impl Run<'_> {
             .filter(|c| lay.may_use(inst, open.duals.as_deref(), c, ub))
             .map(|c| Column::clone(c))
             .collect();
-        let out = cg::node(
-            inst,
-            &open.segs,
-            seed,
-            route,
-            Some(ub),
-            self.child,
-            self.cancel,
-        );
+        let out = cg::node(inst, &open.segs, seed, route, Some(ub), child, self.cancel);
         let ub = out
             .plan
             .as_ref()
@@ -824,6 +854,42 @@ mod tests {
     use crate::bench::generate::{GenParams, generate};
     use crate::solve::exact::segments::Start;
     use crate::solve::{bfd, prepare};
+
+    /// The parts list their gaps until `LIST_MISSES` listings did not fit
+    /// before one did, and each one that fits buys `LIST_MISSES` more.
+    #[test]
+    fn parts_stop_listing_once_their_listings_keep_not_fitting() {
+        let mut tree = Tree::new(None, 1.0);
+        let file = |tree: &mut Tree, fits: bool| {
+            let out = CgOutcome {
+                enumerated: usize::from(fits),
+                unlisted: !fits,
+                proven: true,
+                ..CgOutcome::default()
+            };
+            let open = Open {
+                bound: 0.0,
+                order: 0,
+                segs: Vec::new(),
+                duals: None,
+            };
+            tree.file(open, (out, None), false);
+        };
+        for _ in 0..LIST_MISSES {
+            assert!(tree.lists());
+            file(&mut tree, false);
+        }
+        assert!(
+            !tree.lists(),
+            "{LIST_MISSES} misses and no fit: no more listing"
+        );
+        file(&mut tree, true);
+        for _ in 0..LIST_MISSES {
+            assert!(tree.lists());
+            file(&mut tree, false);
+        }
+        assert!(!tree.lists(), "one fit buys {LIST_MISSES} more misses only");
+    }
 
     /// With a label limit that stops elementary pricing, the segments
     /// priced by the smaller ng-routes instead start their parts there; the

@@ -548,7 +548,17 @@ impl Tail<'_> {
     /// The node's outcome `out` with its gap closed as far as the time
     /// allows: a better plan from the integer master, then every route
     /// within the gap listed and the integer master over all of them.
-    pub fn close(self, mut out: CgOutcome) -> CgOutcome {
+    pub fn close(self, out: CgOutcome) -> CgOutcome {
+        self.close_telling(out, |_| {})
+    }
+
+    /// [`Tail::close`], telling `better` of each better plan as soon as it
+    /// is found (the tree beside it prunes with it while the listing runs).
+    pub fn close_telling(
+        self,
+        mut out: CgOutcome,
+        mut better: impl FnMut(&(Vec<Stop>, Cost)),
+    ) -> CgOutcome {
         let Tail {
             inst,
             segs,
@@ -572,7 +582,9 @@ impl Tail<'_> {
             if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
                 let u = found.as_ref().map_or(u, |f| f.1.objective);
                 if cost.feasible() && cost.objective < u {
-                    found = Some((route, cost));
+                    let plan = (route, cost);
+                    better(&plan);
+                    found = Some(plan);
                 }
             }
         }
@@ -585,9 +597,13 @@ impl Tail<'_> {
         }
         // Every plan of f below l + gap uses in each segment a route within the
         // gap: the whole gap when the routes fit, else a quarter of it, and so on.
+        // Smallest first: a larger gap's listing holds a smaller one's (and
+        // its search), so once one does not fit no larger one does, and the
+        // largest that fits is kept (one listing that does not fit, not
+        // three: 2-3 s of one core on the 45-event trips).
         let t = Instant::now();
-        let mut gap = u - l;
         let mut ceiling = None;
+        let mut kept: Option<(Vec<Column>, usize)> = None;
         // A part lists the whole gap or nothing, its integer master over
         // the listed routes alone (the generated ones outside the gap are
         // in no plan better than u).
@@ -596,10 +612,11 @@ impl Tail<'_> {
         } else {
             (LIST_ATTEMPTS, MAX_INTEGER_COLUMNS)
         };
-        for _ in 0..attempts {
+        for k in (0..attempts).rev() {
             if left(opts) <= 0.0 || cancel.load(Ordering::Relaxed) {
                 break;
             }
+            let gap = (u - l) / 4f64.powi(k as i32);
             let (mut listed, mut n) = (Vec::new(), 0);
             let complete = work.iter().enumerate().all(|(s, seg)| {
                 let p = lay.prices(inst, segs, s, &y);
@@ -618,24 +635,27 @@ impl Tail<'_> {
                 listed.extend(built);
                 true
             });
-            if complete {
-                out.enumerated = n;
-                if opts.part {
-                    let mut own = HashSet::new();
-                    cols = listed.into_iter().filter(|c| own.insert(c.key())).collect();
-                } else {
-                    for c in listed {
-                        push(&mut cols, c);
-                    }
-                }
-                ceiling = Some(l + gap);
+            if !complete {
                 break;
             }
-            gap /= 4.0;
+            kept = Some((listed, n));
+            ceiling = Some(l + gap);
+        }
+        if let Some((listed, n)) = kept {
+            out.enumerated = n;
+            if opts.part {
+                let mut own = HashSet::new();
+                cols = listed.into_iter().filter(|c| own.insert(c.key())).collect();
+            } else {
+                for c in listed {
+                    push(&mut cols, c);
+                }
+            }
         }
         out.secs[2] += t.elapsed().as_secs_f64();
         out.columns = cols.len();
         let Some(ceiling) = ceiling else {
+            out.unlisted = true;
             out.note = Some(format!(
                 "more routes within a sixteenth of the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
                 opts.enumerate
@@ -658,7 +678,9 @@ impl Tail<'_> {
             };
             let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
             if cost.feasible() && cost.objective < best_f {
-                found = Some((route, cost));
+                let plan = (route, cost);
+                better(&plan);
+                found = Some(plan);
             }
             let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
             // Plans of f below the ceiling are all in the master (z bounds them);

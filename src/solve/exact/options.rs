@@ -131,6 +131,8 @@ pub struct CgOutcome {
     pub plan: Option<(Vec<Stop>, Cost)>,
     /// Routes listed within the gap.
     pub enumerated: usize,
+    /// A listing of the gap was tried and the routes did not fit.
+    pub unlisted: bool,
     /// The bound proves the best plan (the warm start's or `plan`) optimal.
     pub proven: bool,
     /// The master's value of the warm start's plan alone (at most its f:
