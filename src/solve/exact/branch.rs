@@ -136,10 +136,16 @@ pub fn solve(
     };
     let mut tree = Tree::new(best, ub);
     let pool = std::mem::take(&mut root.pool);
-    let (cols, x) = usable(inst, &full, (&pool, &root.x, &root.duals), ub, opts);
-    tree.add(pool);
+    tree.add(pool.clone());
     let root_lp = root.lp;
-    let root_split = || split(inst, &full, &cols, &x, root_lp, ub, opts, cancel);
+    // The split is chosen with the best plan at the time: strong
+    // branching caps each part's rise at it, and a loose cap ranks the
+    // splits by rises no plan needs.
+    let (root_x, root_lp_duals) = (&root.x, &root.duals);
+    let root_split = |ub: f64| {
+        let (cols, x) = usable(inst, &full, (&pool, root_x, root_lp_duals), ub, opts);
+        split(inst, &full, &cols, &x, root_lp, ub, opts, cancel)
+    };
     let root_duals = root.duals.clone().map(Arc::new);
     let run = Run {
         inst,
@@ -159,7 +165,7 @@ pub fn solve(
             root = closed;
         }
     } else {
-        tree.file_split(root_split(), root_bound, root_duals);
+        tree.file_split(root_split(tree.ub), root_bound, root_duals);
         tree = run.in_batches(tree);
     }
     let open: Vec<f64> = tree
@@ -378,13 +384,18 @@ impl Run<'_> {
     /// thread waits for another's part; the tree depends on which part
     /// finishes first, so this is for runs with a deadline only). The
     /// root's split `root` (with its bound and duals) is chosen on this
-    /// thread first; `first`, the root's gap closing and its outcome so
+    /// thread first, with the best plan once the integer master of
+    /// `first` has run; `first`, the root's gap closing and its outcome so
     /// far, runs on another beside it (the tree stops if it proves the
     /// root), and its outcome comes back.
     fn as_workers_free_up(
         &self,
         tree: Tree,
-        root: (impl FnOnce() -> Option<RootSplit>, f64, Option<Arc<Duals>>),
+        root: (
+            impl FnOnce(f64) -> Option<RootSplit>,
+            f64,
+            Option<Arc<Duals>>,
+        ),
         first: Option<(cg::Tail, CgOutcome)>,
     ) -> (Tree, Option<CgOutcome>) {
         // The root's split counts as a part being solved.
@@ -395,6 +406,7 @@ impl Run<'_> {
             closed: None,
             primal_at: PRIMAL_EVERY,
             primal_busy: false,
+            first_plan: first.is_none(),
         });
         let freed = Condvar::new();
         let lock = || state.lock().unwrap_or_else(PoisonError::into_inner);
@@ -446,7 +458,14 @@ impl Run<'_> {
         let close = |(tail, out): (cg::Tail, CgOutcome)| {
             let closed = {
                 let _on_panic = Failed(&state, &freed);
-                tail.close_telling(out, |plan| lock().tree.offer(plan.clone()))
+                tail.close_telling(out, |plan| {
+                    let mut g = lock();
+                    if let Some(plan) = plan {
+                        g.tree.offer(plan.clone());
+                    }
+                    g.first_plan = true;
+                    freed.notify_all();
+                })
             };
             let mut g = lock();
             if let Some(plan) = closed.plan.clone() {
@@ -471,9 +490,16 @@ impl Run<'_> {
                 sc.spawn(work);
             }
             let (split, bound, duals) = root;
+            let ub = {
+                let mut g = lock();
+                while !(g.first_plan || g.stop || g.closed.is_some()) {
+                    g = freed.wait(g).unwrap_or_else(PoisonError::into_inner);
+                }
+                g.tree.ub
+            };
             let split = {
                 let _on_panic = Failed(&state, &freed);
-                split()
+                split(ub)
             };
             {
                 let mut g = lock();
@@ -568,6 +594,9 @@ struct Shared {
     /// and whether a worker is running it.
     primal_at: usize,
     primal_busy: bool,
+    /// The root's integer master has run (the root's split waits for its
+    /// plan), or none runs beside the tree.
+    first_plan: bool,
 }
 
 /// A split: the parts, and the routes found choosing it.

@@ -552,12 +552,14 @@ impl Tail<'_> {
         self.close_telling(out, |_| {})
     }
 
-    /// [`Tail::close`], telling `better` of each better plan as soon as it
-    /// is found (the tree beside it prunes with it while the listing runs).
+    /// [`Tail::close`], telling `tell` the best plan so far once the
+    /// integer master over the generated routes has run, then each better
+    /// plan as soon as it is found: the tree beside it chooses the root's
+    /// split and prunes with it while the listing runs.
     pub fn close_telling(
         self,
         mut out: CgOutcome,
-        mut better: impl FnMut(&(Vec<Stop>, Cost)),
+        mut tell: impl FnMut(Option<&(Vec<Stop>, Cost)>),
     ) -> CgOutcome {
         let Tail {
             inst,
@@ -582,12 +584,11 @@ impl Tail<'_> {
             if let Some((route, cost, _, _)) = integer_plan(inst, &lay, &cols, left(opts), &[]) {
                 let u = found.as_ref().map_or(u, |f| f.1.objective);
                 if cost.feasible() && cost.objective < u {
-                    let plan = (route, cost);
-                    better(&plan);
-                    found = Some(plan);
+                    found = Some((route, cost));
                 }
             }
         }
+        tell(found.as_ref());
         out.secs[3] += t.elapsed().as_secs_f64();
         let u = found.as_ref().map_or(u, |f| f.1.objective);
         if super::proves(u, l) {
@@ -679,7 +680,7 @@ impl Tail<'_> {
             let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
             if cost.feasible() && cost.objective < best_f {
                 let plan = (route, cost);
-                better(&plan);
+                tell(Some(&plan));
                 found = Some(plan);
             }
             let best_f = found.as_ref().map_or(u, |f| f.1.objective.min(u));
