@@ -141,9 +141,9 @@ pub fn solve(
     // The split is chosen with the best plan at the time: strong
     // branching caps each part's rise at it, and a loose cap ranks the
     // splits by rises no plan needs.
-    let (root_x, root_lp_duals) = (&root.x, &root.duals);
+    let (root_x, root_cg_duals) = (&root.x, &root.duals);
     let root_split = |ub: f64| {
-        let (cols, x) = usable(inst, &full, (&pool, root_x, root_lp_duals), ub, opts);
+        let (cols, x) = usable(inst, &full, (&pool, root_x, root_cg_duals), ub, opts);
         split(inst, &full, &cols, &x, root_lp, ub, opts, cancel)
     };
     let root_duals = root.duals.clone().map(Arc::new);
