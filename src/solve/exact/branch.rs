@@ -542,11 +542,16 @@ impl Run<'_> {
         list: bool,
     ) -> Solved {
         let (inst, opts) = (self.inst, self.opts);
-        let unlisted = CgOptions {
-            enumerate: 0,
-            ..*self.child
+        let unlisted;
+        let child = if list {
+            self.child
+        } else {
+            unlisted = CgOptions {
+                enumerate: 0,
+                ..*self.child
+            };
+            &unlisted
         };
-        let child = if list { self.child } else { &unlisted };
         // The routes of the pool that fit the part and that a plan better
         // than `ub` may use by the parent's duals.
         let lay = Layout::new(inst, &open.segs, opts.caps);

@@ -603,8 +603,8 @@ impl Tail<'_> {
         // largest that fits is kept (one listing that does not fit, not
         // three: 2-3 s of one core on the 45-event trips).
         let t = Instant::now();
-        let mut ceiling = None;
-        let mut kept: Option<(Vec<Column>, usize)> = None;
+        // The largest listing that fit: its routes, their count, its ceiling.
+        let mut kept: Option<(Vec<Column>, usize, f64)> = None;
         // A part lists the whole gap or nothing, its integer master over
         // the listed routes alone (the generated ones outside the gap are
         // in no plan better than u).
@@ -639,23 +639,11 @@ impl Tail<'_> {
             if !complete {
                 break;
             }
-            kept = Some((listed, n));
-            ceiling = Some(l + gap);
-        }
-        if let Some((listed, n)) = kept {
-            out.enumerated = n;
-            if opts.part {
-                let mut own = HashSet::new();
-                cols = listed.into_iter().filter(|c| own.insert(c.key())).collect();
-            } else {
-                for c in listed {
-                    push(&mut cols, c);
-                }
-            }
+            kept = Some((listed, n, l + gap));
         }
         out.secs[2] += t.elapsed().as_secs_f64();
-        out.columns = cols.len();
-        let Some(ceiling) = ceiling else {
+        let Some((listed, n, ceiling)) = kept else {
+            out.columns = cols.len();
             out.unlisted = true;
             out.note = Some(format!(
                 "more routes within a sixteenth of the gap than listed (at most {} per segment, {MAX_INTEGER_COLUMNS} in all)",
@@ -664,6 +652,16 @@ impl Tail<'_> {
             out.plan = found;
             return out;
         };
+        out.enumerated = n;
+        if opts.part {
+            let mut own = HashSet::new();
+            cols = listed.into_iter().filter(|c| own.insert(c.key())).collect();
+        } else {
+            for c in listed {
+                push(&mut cols, c);
+            }
+        }
+        out.columns = cols.len();
         // The integer master over all of them, excluding combinations whose
         // true value (the evaluator's) is above the master's.
         let mut nogoods: Vec<Vec<usize>> = Vec::new();

@@ -131,7 +131,7 @@ pub struct CgOutcome {
     pub plan: Option<(Vec<Stop>, Cost)>,
     /// Routes listed within the gap.
     pub enumerated: usize,
-    /// A listing of the gap was tried and the routes did not fit.
+    /// A listing of the gap was due and none fit (or the time ran out first).
     pub unlisted: bool,
     /// The bound proves the best plan (the warm start's or `plan`) optimal.
     pub proven: bool,
