@@ -17,6 +17,8 @@
 //! SIGTERM, SIGHUP, SIGINT or SIGQUIT (the loop sees the signal within a
 //! tick, writes unsaved edits to the recovery file, restores the terminal
 //! and exits with 128 + the signal's number; a second signal exits at once).
+//! A terminal that hangs up without a SIGHUP reaching the planner (a
+//! shell between them took it, as under tmux) counts as SIGHUP.
 //! A panic on the solver thread is caught there and shown; the hook leaves
 //! the terminal alone for it.
 
@@ -34,7 +36,7 @@ pub mod worker;
 #[cfg(test)]
 mod testutil;
 
-use std::io::{Stdout, stdout};
+use std::io::{Stdout, Write as _, stdout};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -99,13 +101,19 @@ pub fn run(trip: Option<PathBuf>, config_dir: Option<PathBuf>) -> anyhow::Result
         let kept = app.terminate();
         drop(app);
         let name = signal_name(got);
-        match kept {
-            Some(f) => eprintln!(
+        // Standard error may be the terminal that hung up: not a panic.
+        let mut err = std::io::stderr();
+        let _ = match kept {
+            Some(f) => writeln!(
+                err,
                 "evplan: stopped by {name}; the unsaved edits are in {} (offered when you open the trip again)",
                 f.display()
             ),
-            None => eprintln!("evplan: stopped by {name}; there were no unsaved edits"),
-        }
+            None => writeln!(
+                err,
+                "evplan: stopped by {name}; there were no unsaved edits"
+            ),
+        };
         std::process::exit(128 + got as i32);
     }
     result
@@ -155,6 +163,40 @@ impl Signals {
     }
 }
 
+/// Waits up to `tick` for input on the terminal; `false` when it has hung
+/// up (its window or multiplexer session closed). The planner then gets
+/// no SIGHUP when a process between them took it (the shell tmux runs a
+/// command in: the kernel signals only a terminal's session leader), and
+/// a hung-up terminal reads as ended, which crossterm's reader (0.29)
+/// reads again for ever: waiting in `event::poll` the loop ran on at a
+/// full core. So the loop waits here and asks crossterm only for what is
+/// there (keys, and a resize within a tick).
+#[cfg(unix)]
+fn wait_for_input(tick: Duration) -> std::io::Result<bool> {
+    use rustix::event::{PollFd, PollFlags, Timespec, poll};
+    use rustix::fs::{FileType, fstat};
+    let stdin = std::io::stdin();
+    // Crossterm reads /dev/tty when standard input is not a terminal.
+    let terminal = fstat(&stdin)
+        .is_ok_and(|st| FileType::from_raw_mode(st.st_mode) == FileType::CharacterDevice);
+    if !terminal {
+        return event::poll(tick).map(|_| true);
+    }
+    let mut fds = [PollFd::new(&stdin, PollFlags::IN)];
+    let wait = Timespec {
+        tv_sec: tick.as_secs() as i64,
+        tv_nsec: i64::from(tick.subsec_nanos()),
+    };
+    // An interrupted wait (a resize's signal) is a wait that ended.
+    let _ = poll(&mut fds, Some(&wait));
+    Ok(!fds[0].revents().contains(PollFlags::HUP))
+}
+
+#[cfg(not(unix))]
+fn wait_for_input(tick: Duration) -> std::io::Result<bool> {
+    event::poll(tick).map(|_| true)
+}
+
 /// `SIGTERM` for 15, and so on.
 fn signal_name(sig: usize) -> String {
     signal_hook::low_level::signal_name(sig as i32)
@@ -168,7 +210,14 @@ pub fn with_terminal<T>(
 ) -> anyhow::Result<T> {
     let mut terminal = init_terminal().context("cannot set up the terminal")?;
     let result = f(&mut terminal);
-    drop(terminal);
+    // On a terminal that hung up the cursor cannot be shown, and ratatui's
+    // drop would report that on standard error, the same terminal: a
+    // panic. Then the terminal is left as it is (the process is ending).
+    if terminal.show_cursor().is_ok() {
+        drop(terminal);
+    } else {
+        std::mem::forget(terminal);
+    }
     restore_terminal();
     result
 }
@@ -274,7 +323,16 @@ fn event_loop(
     while !app.ui.quit && signal.load(Ordering::SeqCst) == 0 {
         terminal.draw(|f| view::draw(f, app))?;
         let tick = if app.busy() { TICK_BUSY } else { TICK_IDLE };
-        if event::poll(tick)? {
+        if !wait_for_input(tick)? {
+            let _ = signal.compare_exchange(
+                0,
+                signal_hook::consts::SIGHUP as usize,
+                Ordering::SeqCst,
+                Ordering::SeqCst,
+            );
+            break;
+        }
+        if event::poll(Duration::ZERO)? {
             loop {
                 let ev = event::read()?;
                 if let Some(a) = action_of(app, &ev) {

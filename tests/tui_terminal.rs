@@ -10,6 +10,7 @@ use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
@@ -28,6 +29,9 @@ struct Session {
     master: OwnedFd,
     writer: File,
     output: Arc<Mutex<Vec<u8>>>,
+    /// Stops the thread that reads the terminal's output (see [`Session::hang_up`]).
+    stop: Arc<AtomicBool>,
+    reader: std::thread::JoinHandle<()>,
 }
 
 impl Session {
@@ -58,6 +62,13 @@ impl Session {
             )
         };
         assert_eq!(rc, 0, "openpty: {}", std::io::Error::last_os_error());
+        // Not inherited by the children other tests start meanwhile: a
+        // master open in one of them would keep this terminal from hanging up.
+        for fd in [m, s] {
+            // SAFETY: fcntl on a descriptor just opened here.
+            let rc = unsafe { libc::fcntl(fd, libc::F_SETFD, libc::FD_CLOEXEC) };
+            assert_eq!(rc, 0, "fcntl: {}", std::io::Error::last_os_error());
+        }
         // SAFETY: both descriptors were just opened and are owned here only.
         let (master, slave) = unsafe { (OwnedFd::from_raw_fd(m), OwnedFd::from_raw_fd(s)) };
         cmd.env("TERM", "xterm-256color")
@@ -78,14 +89,25 @@ impl Session {
         let writer = File::from(master.try_clone().expect("dup"));
         let output = Arc::new(Mutex::new(Vec::new()));
         let sink = Arc::clone(&output);
-        std::thread::spawn(move || {
+        let stop = Arc::new(AtomicBool::new(false));
+        let stopped = Arc::clone(&stop);
+        let reader = std::thread::spawn(move || {
             let mut buf = [0u8; 4096];
-            // The read fails (EIO) once the child has closed the terminal.
-            while let Ok(n) = reader.read(&mut buf) {
-                if n == 0 {
-                    break;
+            while !stopped.load(Ordering::SeqCst) {
+                let mut fd = libc::pollfd {
+                    fd: reader.as_raw_fd(),
+                    events: libc::POLLIN,
+                    revents: 0,
+                };
+                // SAFETY: one pollfd of a descriptor this thread owns.
+                if unsafe { libc::poll(&mut fd, 1, 20) } <= 0 {
+                    continue;
                 }
-                sink.lock().expect("output").extend_from_slice(&buf[..n]);
+                // The read fails (EIO) once the child has closed the terminal.
+                match reader.read(&mut buf) {
+                    Ok(0) | Err(_) => break,
+                    Ok(n) => sink.lock().expect("output").extend_from_slice(&buf[..n]),
+                }
             }
         });
         Session {
@@ -93,6 +115,8 @@ impl Session {
             master,
             writer,
             output,
+            stop,
+            reader,
         }
     }
 
@@ -143,6 +167,14 @@ impl Session {
             }
             std::thread::sleep(Duration::from_millis(20));
         }
+    }
+
+    /// Closes the terminal's every master descriptor, as a terminal window
+    /// or a multiplexer session does when it closes: the terminal hangs up.
+    fn hang_up(self) -> Child {
+        self.stop.store(true, Ordering::SeqCst);
+        self.reader.join().expect("the reader thread");
+        self.child
     }
 
     /// The terminal's local modes: (canonical, echo).
@@ -247,6 +279,56 @@ fn sigterm_keeps_unsaved_edits_in_a_recovery_file() {
     let recovered = evplan::io::parse_unchecked(&text, "recovery").expect("parses");
     let saved = evplan::io::load(&trip).expect("load").trip;
     assert_eq!(recovered.events.len() + 1, saved.events.len());
+}
+
+/// Under tmux the planner runs below a shell, which gets the SIGHUP when
+/// the session closes (the kernel signals a terminal's session leader
+/// only): the planner still notices the hang-up, keeps the unsaved edits
+/// and exits as on SIGHUP, where it used to read the ended terminal for
+/// ever at a full core.
+#[test]
+fn a_terminal_that_hangs_up_without_a_signal_keeps_unsaved_edits() {
+    let (dir, trip, config) = setup();
+    let status = dir.path().join("status");
+    // The shell stays (no exec: a command follows) and ignores SIGHUP.
+    let mut cmd = Command::new("sh");
+    cmd.arg("-c")
+        .arg("trap '' HUP; \"$0\" \"$1\"; echo $? > \"$2\"")
+        .arg(env!("CARGO_BIN_EXE_evplan"))
+        .arg(&trip)
+        .arg(&status)
+        .env("EVPLAN_CONFIG_DIR", &config);
+    let mut s = Session::spawn(cmd);
+    s.wait_for(0, b"Munich work week");
+    s.send(b"d");
+    let t0 = std::time::Instant::now();
+    while recovery_files(&config).is_empty() {
+        assert!(
+            t0.elapsed() < GUARD,
+            "the edit was not kept in a recovery file"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let mut shell = s.hang_up();
+    let t0 = std::time::Instant::now();
+    while shell.try_wait().expect("wait").is_none() {
+        if t0.elapsed() > GUARD {
+            let _ = shell.kill();
+            panic!("evplan did not exit after its terminal hung up");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let code = std::fs::read_to_string(&status).expect("the shell wrote evplan's status");
+    assert_eq!(
+        code.trim(),
+        (128 + libc::SIGHUP).to_string(),
+        "exits as on SIGHUP"
+    );
+    assert_eq!(
+        recovery_files(&config).len(),
+        1,
+        "the unsaved edits are kept"
+    );
 }
 
 #[test]
