@@ -226,6 +226,18 @@ fn recovery_files(config: &Path) -> Vec<PathBuf> {
         .collect()
 }
 
+/// Waits until an unsaved edit is kept in a recovery file below `config`.
+fn wait_for_recovery(config: &Path) {
+    let t0 = std::time::Instant::now();
+    while recovery_files(config).is_empty() {
+        assert!(
+            t0.elapsed() < GUARD,
+            "the edit was not kept in a recovery file"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
 /// Starts the planner and waits until it has drawn the trip in raw mode.
 fn started(trip: &Path, config: &Path) -> Session {
     let s = Session::start(trip, config);
@@ -254,14 +266,7 @@ fn sigterm_keeps_unsaved_edits_in_a_recovery_file() {
     let mut s = started(&trip, &config);
     // `d` deletes the selected event: the trip now has unsaved edits.
     s.send(b"d");
-    let t0 = std::time::Instant::now();
-    while recovery_files(&config).is_empty() {
-        assert!(
-            t0.elapsed() < GUARD,
-            "the edit was not kept in a recovery file"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    wait_for_recovery(&config);
     let before = s.output().len();
     s.signal(libc::SIGHUP);
     let status = s.wait();
@@ -301,14 +306,7 @@ fn a_terminal_that_hangs_up_without_a_signal_keeps_unsaved_edits() {
     let mut s = Session::spawn(cmd);
     s.wait_for(0, b"Munich work week");
     s.send(b"d");
-    let t0 = std::time::Instant::now();
-    while recovery_files(&config).is_empty() {
-        assert!(
-            t0.elapsed() < GUARD,
-            "the edit was not kept in a recovery file"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    wait_for_recovery(&config);
     let mut shell = s.hang_up();
     let t0 = std::time::Instant::now();
     while shell.try_wait().expect("wait").is_none() {
